@@ -1,0 +1,91 @@
+# SPDX-License-Identifier: Apache-2.0
+cmake_minimum_required(VERSION 3.22)
+project(panonav VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PANONAV_BUILD_TESTS "Build the unit tests (GoogleTest)" ON)
+option(PANONAV_BUILD_CLI "Build the panonav command-line program" ON)
+option(PANONAV_WITH_IMAGE_IO "PNG/JPEG reading and writing (libpng, libjpeg-turbo)" ON)
+option(PANONAV_BUILD_BENCHMARKS "Build the micro-benchmarks (Google Benchmark)" OFF)
+option(PANONAV_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+option(PANONAV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(PANONAV_LONG_TESTS "Register the long tests (published model at 512x256)" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+if(PANONAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings are errors on our code only (third-party headers come in as SYSTEM).
+add_library(panonav_warnings INTERFACE)
+target_compile_options(panonav_warnings INTERFACE -Wall -Wextra -Werror -Wshadow
+                       $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>)
+
+find_package(Threads REQUIRED)
+
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set(PANONAV_ARCH_X86 ON)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  set(PANONAV_ARCH_ARM64 ON)
+endif()
+
+add_library(panonav)
+add_library(panonav::panonav ALIAS panonav)
+target_include_directories(panonav
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(panonav PRIVATE $<BUILD_INTERFACE:panonav_warnings> PUBLIC Threads::Threads)
+target_compile_features(panonav PUBLIC cxx_std_20)
+
+# Each folder adds its own sources to the library.
+foreach(dir base kernels fft model nn vision nav)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${dir}/CMakeLists.txt)
+    add_subdirectory(src/${dir})
+  endif()
+endforeach()
+
+if(PANONAV_BUILD_CLI)
+  add_subdirectory(src/app)
+endif()
+
+if(PANONAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(PANONAV_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# Installation and the exported package: find_package(panonav) then panonav::panonav.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS panonav EXPORT panonavTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/panonav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT panonavTargets NAMESPACE panonav:: FILE panonavTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav)
+configure_package_config_file(cmake/panonavConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/panonavConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/panonavConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/panonavConfig.cmake ${PROJECT_BINARY_DIR}/panonavConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav)

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: Apache-2.0
+// A FreDSNet weight file: a memory-mapped .safetensors file whose metadata carries the
+// architecture configuration and whose every tensor has been checked against it.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "panonav/status.hpp"
+
+namespace panonav {
+
+enum class Backbone : std::uint8_t { kResNet18, kResNet34, kResNet50 };
+
+// The widths that generalise the published network (FREDSNET_SPEC.md, "Generalising").
+// Feature widths f1..f4 follow from the backbone: stage_planes[i] * (4 for ResNet-50, else 1).
+struct FredsnetConfig {
+  Backbone backbone = Backbone::kResNet50;
+  int stem_width = 64;
+  std::array<int, 4> stage_planes = {64, 128, 256, 512};
+  int latent = 1024;                     // width of z
+  std::array<int, 2> decoder_tail = {64, 16};  // widths of d5, d6
+  int head_width = 128;                  // ScaleMediator output width in both heads
+  int num_classes = 14;
+  int input_h = 256;
+  int input_w = 512;
+  std::array<float, 3> mean = {0.485f, 0.456f, 0.406f};
+  std::array<float, 3> std = {0.229f, 0.224f, 0.225f};
+  std::vector<std::string> class_names;  // num_classes entries
+  std::string precision = "fp32";
+
+  int expansion() const { return backbone == Backbone::kResNet50 ? 4 : 1; }
+  int feature_width(int i) const { return stage_planes[static_cast<std::size_t>(i)] * expansion(); }
+};
+
+enum class DType : std::uint8_t { kF32, kF16, kBF16, kI8, kU8, kI16, kI32, kI64, kF64, kBool };
+const char* dtype_name(DType d);
+
+struct TensorInfo {
+  std::string name;
+  DType dtype = DType::kF32;
+  std::vector<std::int64_t> shape;
+  std::span<const std::byte> data;  // points into the mapping; may be unaligned
+  std::int64_t element_count() const;
+};
+
+// What the configuration says a tensor must be.
+struct TensorSpec {
+  std::string name;
+  std::vector<std::int64_t> shape;
+};
+
+class Model {
+ public:
+  // mmaps `path`, parses the safetensors header and the configuration in its metadata, and
+  // checks every tensor (name, dtype, shape, byte range) against expected_tensors(config).
+  // Every failure names the file and the tensor or field that is wrong.
+  static Result<Model> load(const std::string& path);
+  // The same checks on bytes the caller keeps alive (tests, fuzzing, embedded flash images).
+  static Result<Model> from_bytes(std::span<const std::byte> bytes, std::string source_name);
+
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+  ~Model();
+
+  const FredsnetConfig& config() const;
+  // nullptr if absent.
+  const TensorInfo* find(std::string_view name) const;
+  std::span<const TensorInfo> tensors() const;
+  const std::string& source_name() const;
+
+  struct Impl;
+
+ private:
+  explicit Model(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Parses the JSON configuration stored under the "panonav" metadata key; checks every value.
+Result<FredsnetConfig> parse_fredsnet_config(std::string_view json);
+// The exact set of tensors (published names, PyTorch NCHW/OIHW shapes) the forward pass uses.
+std::vector<TensorSpec> expected_tensors(const FredsnetConfig& config);
+
+}  // namespace panonav

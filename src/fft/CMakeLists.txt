@@ -1,0 +1,1 @@
+# sources of src/fft are added here

@@ -1,0 +1,1 @@
+# sources of src/nn are added here

@@ -1,0 +1,1 @@
+panonav_add_test(base_test thread_pool_test.cpp)
