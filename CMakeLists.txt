@@ -52,7 +52,18 @@ target_include_directories(panonav
 target_link_libraries(panonav PRIVATE $<BUILD_INTERFACE:panonav_warnings> PUBLIC Threads::Threads)
 target_compile_features(panonav PUBLIC cxx_std_20)
 
-# Each folder adds its own sources to the library.
+# panonav_add_component(NAME SOURCES...): one folder of src/ as an object library
+# (panonav_NAME) whose objects also go into libpanonav. Tests link just the components they
+# exercise, so one folder's work in progress never blocks another's tests.
+function(panonav_add_component name)
+  add_library(panonav_${name} OBJECT ${ARGN})
+  target_include_directories(panonav_${name}
+    PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(panonav_${name} PRIVATE panonav_warnings PUBLIC Threads::Threads)
+  target_sources(panonav PRIVATE $<TARGET_OBJECTS:panonav_${name}>)
+endfunction()
+
+# Each folder declares its component.
 foreach(dir base kernels fft model nn vision nav)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${dir}/CMakeLists.txt)
     add_subdirectory(src/${dir})

@@ -1,1 +1,1 @@
-target_sources(panonav PRIVATE status.cpp thread_pool.cpp aligned_buffer.cpp)
+panonav_add_component(base status.cpp thread_pool.cpp aligned_buffer.cpp)
