@@ -1,5 +1,14 @@
 # SPDX-License-Identifier: Apache-2.0
-find_package(GTest REQUIRED)
+# Native builds use Debian's prebuilt GoogleTest; cross builds compile Debian's GoogleTest
+# sources (package googletest) for the target.
+if(CMAKE_CROSSCOMPILING)
+  set(PANONAV_GTEST_SRC /usr/src/googletest CACHE PATH "GoogleTest sources (Debian googletest)")
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${PANONAV_GTEST_SRC} ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+else()
+  find_package(GTest REQUIRED)
+endif()
 include(GoogleTest)
 
 # panonav_add_test(NAME SOURCES... [LINK components-or-libs...]): one GoogleTest binary,
