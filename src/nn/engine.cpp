@@ -1,0 +1,320 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "panonav/engine.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <utility>
+#include <vector>
+
+#include "base/aligned_buffer.hpp"
+#include "base/thread_pool.hpp"
+#include "fft/rfft2.hpp"
+#include "nn/conv_runner.hpp"
+#include "nn/fredsnet_builder.hpp"
+#include "nn/graph.hpp"
+#include "nn/memory_planner.hpp"
+
+namespace panonav {
+
+using nn::Graph;
+using nn::Op;
+using nn::OpKind;
+
+namespace {
+
+constexpr int kFftChannelsPerTask = 8;
+
+// Adds per-worker scratch tensors and computes every tensor's lifetime.
+void finish_graph(Graph& g, int threads) {
+  for (std::size_t i = 0; i < g.ops.size(); ++i) {
+    Op& op = g.ops[i];
+    if (op.kind != OpKind::kFftForward && op.kind != OpKind::kFftInverse) continue;
+    const auto [h, w] = g.fft_shapes[static_cast<std::size_t>(op.fft_plan)];
+    op.scratch_per_worker = align_up(fft::Rfft2Plan::scratch_bytes(h, w, kFftChannelsPerTask));
+    nn::TensorDesc d;
+    d.name = op.name + ".scratch";
+    d.type = nn::DataType::kBytes;
+    d.bytes = op.scratch_per_worker * static_cast<std::size_t>(threads);
+    g.tensors.push_back(d);
+    op.scratch = static_cast<int>(g.tensors.size() - 1);
+  }
+  const int last = static_cast<int>(g.ops.size()) - 1;
+  for (int i = 0; i <= last; ++i) {
+    const Op& op = g.ops[static_cast<std::size_t>(i)];
+    for (int t : {op.in.tensor, op.in2.tensor, op.out.tensor, op.residual.tensor, op.scratch}) {
+      if (t < 0) continue;
+      nn::TensorDesc& d = g.tensors[static_cast<std::size_t>(t)];
+      if (d.first_op < 0) d.first_op = i;
+      d.last_op = std::max(d.last_op, i);
+    }
+  }
+  for (auto& d : g.tensors) {
+    if (d.keep_to_end) d.last_op = last;
+  }
+}
+
+nn::MemoryPlan plan_graph(Graph& g) {
+  std::vector<nn::PlannedBuffer> bufs(g.tensors.size());
+  for (std::size_t i = 0; i < bufs.size(); ++i) {
+    bufs[i].bytes = g.tensors[i].bytes;
+    bufs[i].first_op = std::max(0, g.tensors[i].first_op);
+    bufs[i].last_op = std::max(0, g.tensors[i].last_op);
+  }
+  nn::MemoryPlan plan = nn::plan_memory(bufs);
+  for (std::size_t i = 0; i < bufs.size(); ++i) g.tensors[i].offset = bufs[i].offset;
+  return plan;
+}
+
+std::size_t fft_bytes(const Graph& g) {
+  std::size_t total = 0;
+  for (auto [h, w] : g.fft_shapes) total += align_up(fft::Rfft2Plan::persistent_bytes(h, w));
+  return total;
+}
+
+}  // namespace
+
+struct Engine::Impl {
+  FredsnetConfig config;
+  EngineOptions options;
+  Graph graph;
+  nn::MemoryPlan plan;
+  AlignedBuffer owned_arena;
+  std::byte* arena = nullptr;
+  AlignedBuffer fft_storage;
+  std::vector<fft::Rfft2Plan> fft_plans;
+  std::vector<nn::ConvRunner> convs;
+  std::unique_ptr<ThreadPool> pool;
+  std::vector<LayerProfile> profile;
+  std::size_t weight_bytes = 0;
+
+  kernels::F32View view(nn::TensorRef r) const {
+    const nn::TensorDesc& d = graph.tensors[static_cast<std::size_t>(r.tensor)];
+    kernels::F32View v;
+    v.data = reinterpret_cast<float*>(arena + d.offset) + r.c_offset;
+    v.h = d.h;
+    v.w = d.w;
+    v.c = r.c;
+    v.pixel_stride = static_cast<std::size_t>(d.c);
+    return v;
+  }
+
+  // Splits `rows` into about 4 tasks per thread so uneven rows still balance.
+  template <typename F>
+  void for_rows(int rows, F&& f) {
+    const int tasks = std::min(rows, pool->threads() * 4);
+    pool->run(tasks, [&](int t, int) {
+      const int b = static_cast<int>(static_cast<long long>(rows) * t / tasks);
+      const int e = static_cast<int>(static_cast<long long>(rows) * (t + 1) / tasks);
+      f(b, e);
+    });
+  }
+
+  void run_op(const Op& op, const float* rgb, std::size_t row_stride);
+};
+
+void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride) {
+  switch (op.kind) {
+    case OpKind::kNormalize: {
+      const kernels::F32View out = view(op.out);
+      for_rows(out.h, [&](int b, int e) {
+        kernels::f32_normalize_rgb__scalar(rgb, row_stride, config.mean.data(), config.std.data(),
+                                           out, b, e);
+      });
+      break;
+    }
+    case OpKind::kConv: {
+      kernels::Conv2dArgs args;
+      const kernels::F32View in = view(op.in), out = view(op.out);
+      args.in = in.data;
+      args.in_pixel_stride = in.pixel_stride;
+      args.out = out.data;
+      args.out_pixel_stride = out.pixel_stride;
+      args.accumulate = op.accumulate;
+      if (op.residual.valid()) {
+        const kernels::F32View r = view(op.residual);
+        args.residual = r.data;
+        args.residual_pixel_stride = r.pixel_stride;
+        args.residual_scale = op.residual_scale;
+      }
+      convs[static_cast<std::size_t>(op.conv)].run(args, *pool);
+      break;
+    }
+    case OpKind::kMaxPool: {
+      const kernels::F32View in = view(op.in), out = view(op.out);
+      for_rows(out.h, [&](int b, int e) { kernels::f32_maxpool3x3s2p1__scalar(in, out, b, e); });
+      break;
+    }
+    case OpKind::kResize: {
+      const kernels::F32View in = view(op.in), out = view(op.out);
+      kernels::ResizeParams p = op.resize;
+      if (op.residual.valid()) {
+        const kernels::F32View r = view(op.residual);
+        p.residual = r.data;
+        p.residual_pixel_stride = r.pixel_stride;
+      }
+      for_rows(out.h,
+               [&](int b, int e) { kernels::f32_resize_bilinear__scalar(in, out, p, b, e); });
+      break;
+    }
+    case OpKind::kAdd: {
+      const kernels::F32View a = view(op.in), b2 = view(op.in2), out = view(op.out);
+      for_rows(out.h, [&](int b, int e) { kernels::f32_add__scalar(a, b2, out, b, e); });
+      break;
+    }
+    case OpKind::kFftForward:
+    case OpKind::kFftInverse: {
+      const kernels::F32View in = view(op.in), out = view(op.out);
+      const fft::Rfft2Plan& fft_plan = fft_plans[static_cast<std::size_t>(op.fft_plan)];
+      std::byte* scratch = arena + graph.tensors[static_cast<std::size_t>(op.scratch)].offset;
+      const int channels = in.c;
+      const int tasks = (channels + kFftChannelsPerTask - 1) / kFftChannelsPerTask;
+      const bool forward = op.kind == OpKind::kFftForward;
+      pool->run(tasks, [&](int t, int worker) {
+        const int cb = t * kFftChannelsPerTask;
+        const int ce = std::min(channels, cb + kFftChannelsPerTask);
+        std::span<std::byte> s(scratch + static_cast<std::size_t>(worker) * op.scratch_per_worker,
+                               op.scratch_per_worker);
+        if (forward) {
+          fft_plan.forward(in.data, in.pixel_stride, out.data, out.pixel_stride, cb, ce, s);
+        } else {
+          fft_plan.inverse(in.data, in.pixel_stride, out.data, out.pixel_stride, cb, ce, s);
+        }
+      });
+      break;
+    }
+    case OpKind::kArgmax: {
+      const kernels::F32View in = view(op.in);
+      auto* labels = reinterpret_cast<std::uint8_t*>(
+          arena + graph.tensors[static_cast<std::size_t>(op.out.tensor)].offset);
+      for_rows(in.h, [&](int b, int e) { kernels::f32_argmax_u8__scalar(in, labels, b, e); });
+      break;
+    }
+  }
+}
+
+Result<Engine::Plan> Engine::plan(const FredsnetConfig& config, const EngineOptions& options) {
+  PANONAV_ASSIGN_OR_RETURN(Graph g, nn::build_fredsnet(config, nullptr));
+  finish_graph(g, std::max(1, options.threads));
+  const nn::MemoryPlan mp = plan_graph(g);
+  Plan p;
+  p.memory.arena_bytes = mp.arena_bytes;
+  p.memory.arena_lower_bound_bytes = mp.lower_bound_bytes;
+  p.memory.weight_bytes = fft_bytes(g);
+  for (const auto& c : g.convs)
+    p.memory.weight_bytes += nn::ConvRunner::packed_bytes(c, options.isa);
+  p.macs_per_frame = g.total_macs();
+  return p;
+}
+
+Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
+                              std::span<std::byte> arena) {
+  if (options.threads < 1 || options.threads > 256) {
+    return invalid_argument("threads must be 1..256, got " + std::to_string(options.threads));
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->config = model.config();
+  impl->options = options;
+  PANONAV_ASSIGN_OR_RETURN(impl->graph, nn::build_fredsnet(model.config(), &model));
+  finish_graph(impl->graph, options.threads);
+  impl->plan = plan_graph(impl->graph);
+
+  if (!arena.empty()) {
+    if (arena.size() < impl->plan.arena_bytes) {
+      return resource_exhausted("arena of " + std::to_string(arena.size()) +
+                                " bytes is smaller than the planned " +
+                                std::to_string(impl->plan.arena_bytes));
+    }
+    if (reinterpret_cast<std::uintptr_t>(arena.data()) % kAlign != 0) {
+      return invalid_argument("arena must be 64-byte aligned");
+    }
+    impl->arena = arena.data();
+  } else {
+    impl->owned_arena = AlignedBuffer(impl->plan.arena_bytes);
+    if (impl->owned_arena.failed()) {
+      return resource_exhausted("cannot allocate an arena of " +
+                                std::to_string(impl->plan.arena_bytes) + " bytes");
+    }
+    impl->arena = impl->owned_arena.data();
+  }
+
+  impl->fft_storage = AlignedBuffer(fft_bytes(impl->graph));
+  std::size_t off = 0;
+  for (auto [h, w] : impl->graph.fft_shapes) {
+    const std::size_t n = align_up(fft::Rfft2Plan::persistent_bytes(h, w));
+    fft::Rfft2Plan plan;
+    PANONAV_RETURN_IF_ERROR(plan.init(h, w, impl->fft_storage.span().subspan(off, n)));
+    impl->fft_plans.push_back(plan);
+    off += n;
+  }
+  impl->weight_bytes = impl->fft_storage.size();
+
+  impl->convs.reserve(impl->graph.convs.size());
+  for (auto& layer : impl->graph.convs) {
+    PANONAV_ASSIGN_OR_RETURN(nn::ConvRunner runner, nn::ConvRunner::create(layer, options));
+    impl->weight_bytes += runner.weight_bytes();
+    impl->convs.push_back(std::move(runner));
+  }
+  impl->pool = std::make_unique<ThreadPool>(options.threads);
+  impl->profile.resize(options.profile ? impl->graph.ops.size() : 0);
+  for (std::size_t i = 0; i < impl->profile.size(); ++i) {
+    impl->profile[i].name = impl->graph.ops[i].name;
+    impl->profile[i].kind = nn::op_kind_name(impl->graph.ops[i].kind);
+    impl->profile[i].macs = impl->graph.ops[i].macs;
+  }
+  return Engine(std::move(impl));
+}
+
+Status Engine::run(const float* rgb, std::size_t row_stride, InferenceOutputs* out) {
+  if (rgb == nullptr || out == nullptr) return invalid_argument("run: null input or output");
+  if (row_stride == 0) row_stride = static_cast<std::size_t>(impl_->config.input_w) * 3;
+  if (row_stride < static_cast<std::size_t>(impl_->config.input_w) * 3) {
+    return invalid_argument("run: row stride smaller than width * 3");
+  }
+  Impl& m = *impl_;
+  for (std::size_t i = 0; i < m.graph.ops.size(); ++i) {
+    if (m.options.profile) {
+      const auto t0 = std::chrono::steady_clock::now();
+      m.run_op(m.graph.ops[i], rgb, row_stride);
+      const auto t1 = std::chrono::steady_clock::now();
+      m.profile[i].ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    } else {
+      m.run_op(m.graph.ops[i], rgb, row_stride);
+    }
+  }
+  out->depth = reinterpret_cast<const float*>(
+      m.arena + m.graph.tensors[static_cast<std::size_t>(m.graph.depth)].offset);
+  out->logits = reinterpret_cast<const float*>(
+      m.arena + m.graph.tensors[static_cast<std::size_t>(m.graph.logits)].offset);
+  out->labels = reinterpret_cast<const std::uint8_t*>(
+      m.arena + m.graph.tensors[static_cast<std::size_t>(m.graph.labels)].offset);
+  out->height = m.config.input_h;
+  out->width = m.config.input_w;
+  out->classes = m.config.num_classes;
+  return Status::ok();
+}
+
+Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Engine::Engine(Engine&&) noexcept = default;
+Engine& Engine::operator=(Engine&&) noexcept = default;
+Engine::~Engine() = default;
+
+const FredsnetConfig& Engine::config() const {
+  return impl_->config;
+}
+MemoryReport Engine::memory() const {
+  return {impl_->plan.arena_bytes, impl_->plan.lower_bound_bytes, impl_->weight_bytes};
+}
+std::uint64_t Engine::macs_per_frame() const {
+  return impl_->graph.total_macs();
+}
+int Engine::threads() const {
+  return impl_->pool->threads();
+}
+const char* Engine::isa_name() const {
+  return impl_->convs.empty() ? "scalar" : impl_->convs.front().isa_name();
+}
+std::span<const LayerProfile> Engine::profile() const {
+  return impl_->profile;
+}
+
+}  // namespace panonav

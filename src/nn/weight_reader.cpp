@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "nn/weight_reader.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace panonav::nn {
+
+Result<std::vector<float>> WeightReader::read(const std::string& name, std::size_t count) const {
+  std::vector<float> out(count, 0.0f);
+  if (model_ == nullptr) return out;
+  const TensorInfo* t = model_->find(name);
+  if (t == nullptr) return not_found(model_->source_name() + ": missing tensor '" + name + "'");
+  if (t->dtype != DType::kF32 || t->data.size() != count * sizeof(float)) {
+    return invalid_argument(model_->source_name() + ": tensor '" + name + "' has " +
+                            std::to_string(t->data.size()) + " bytes, the graph needs " +
+                            std::to_string(count) + " float32 values");
+  }
+  std::memcpy(out.data(), t->data.data(), t->data.size());  // the mapping may be unaligned
+  return out;
+}
+
+Result<float> WeightReader::read_scalar(const std::string& name) const {
+  PANONAV_ASSIGN_OR_RETURN(std::vector<float> v, read(name, 1));
+  return model_ == nullptr ? 1.0f : v[0];
+}
+
+std::vector<float> WeightReader::oihw_to_ohwi(const std::vector<float>& w, int o, int i, int kh,
+                                              int kw) {
+  std::vector<float> out(w.size());
+  for (int a = 0; a < o; ++a)
+    for (int b = 0; b < i; ++b)
+      for (int y = 0; y < kh; ++y)
+        for (int x = 0; x < kw; ++x)
+          out[((static_cast<std::size_t>(a) * kh + y) * kw + x) * i + b] =
+              w[((static_cast<std::size_t>(a) * i + b) * kh + y) * kw + x];
+  return out;
+}
+
+Status WeightReader::batch_norm_affine(const std::string& prefix, int out,
+                                       std::vector<double>& scale,
+                                       std::vector<double>& shift) const {
+  const auto n = static_cast<std::size_t>(out);
+  PANONAV_ASSIGN_OR_RETURN(std::vector<float> gamma, read(prefix + ".weight", n));
+  PANONAV_ASSIGN_OR_RETURN(std::vector<float> beta, read(prefix + ".bias", n));
+  PANONAV_ASSIGN_OR_RETURN(std::vector<float> mean, read(prefix + ".running_mean", n));
+  PANONAV_ASSIGN_OR_RETURN(std::vector<float> var, read(prefix + ".running_var", n));
+  scale.resize(n);
+  shift.resize(n);
+  for (std::size_t o = 0; o < n; ++o) {
+    if (!(var[o] >= 0.0f)) {
+      return invalid_argument(prefix + ".running_var[" + std::to_string(o) +
+                              "] is negative or NaN");
+    }
+    scale[o] = static_cast<double>(gamma[o]) / std::sqrt(static_cast<double>(var[o]) + 1e-5);
+    shift[o] = static_cast<double>(beta[o]) - static_cast<double>(mean[o]) * scale[o];
+  }
+  return Status::ok();
+}
+
+void WeightReader::scale_conv(const std::vector<double>& scale, const std::vector<double>* shift,
+                              std::vector<float>& weights, std::vector<float>& bias) {
+  const std::size_t n = scale.size();
+  if (bias.empty()) bias.assign(n, 0.0f);
+  const std::size_t per_out = weights.size() / n;
+  for (std::size_t o = 0; o < n; ++o) {
+    for (std::size_t j = 0; j < per_out; ++j) {
+      float& w = weights[o * per_out + j];
+      w = static_cast<float>(static_cast<double>(w) * scale[o]);
+    }
+    double b = static_cast<double>(bias[o]) * scale[o];
+    if (shift != nullptr) b += (*shift)[o];
+    bias[o] = static_cast<float>(b);
+  }
+}
+
+Status WeightReader::fold_batch_norm(const std::string& prefix, int out,
+                                     std::vector<float>& weights, std::vector<float>& bias) const {
+  std::vector<double> scale, shift;
+  PANONAV_RETURN_IF_ERROR(batch_norm_affine(prefix, out, scale, shift));
+  scale_conv(scale, &shift, weights, bias);
+  return Status::ok();
+}
+
+}  // namespace panonav::nn

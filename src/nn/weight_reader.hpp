@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+// Reads validated tensors out of a Model and turns PyTorch layouts into the engine's: OIHW
+// convolution weights to OHWI, eval-mode BatchNorm folded into the preceding convolution.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "panonav/model.hpp"
+#include "panonav/status.hpp"
+
+namespace panonav::nn {
+
+class WeightReader {
+ public:
+  // model may be null: then every read returns zeros of the right size (shape-only builds for
+  // planning and MAC counting).
+  explicit WeightReader(const Model* model) : model_(model) {}
+
+  bool has_weights() const { return model_ != nullptr; }
+  // Copies tensor `name` (F32, `count` elements) out of the mapping.
+  Result<std::vector<float>> read(const std::string& name, std::size_t count) const;
+  Result<float> read_scalar(const std::string& name) const;
+  // OIHW [o][i][kh][kw] -> OHWI [o][kh][kw][i].
+  static std::vector<float> oihw_to_ohwi(const std::vector<float>& w, int o, int i, int kh, int kw);
+  // Folds BatchNorm `prefix` (eps 1e-5) into OHWI weights and bias of `out` channels:
+  // w' = w * g / sqrt(v + eps), b' = (b - m) * g / sqrt(v + eps) + beta. Done in double.
+  // BatchNorm `prefix` as y = scale * x + shift per channel (computed in double).
+  Status batch_norm_affine(const std::string& prefix, int out, std::vector<double>& scale,
+                           std::vector<double>& shift) const;
+  // Multiplies OHWI weights and bias by scale per output channel; adds `shift` to the bias if
+  // given.
+  static void scale_conv(const std::vector<double>& scale, const std::vector<double>* shift,
+                         std::vector<float>& weights, std::vector<float>& bias);
+  Status fold_batch_norm(const std::string& prefix, int out, std::vector<float>& weights,
+                         std::vector<float>& bias) const;
+
+ private:
+  const Model* model_;
+};
+
+}  // namespace panonav::nn
