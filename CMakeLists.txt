@@ -74,8 +74,8 @@ if(PANONAV_BUILD_CLI)
   add_subdirectory(src/app)
 endif()
 
+enable_testing()
 if(PANONAV_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 

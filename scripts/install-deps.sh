@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Installs the Debian packages panonav builds, tests and cross-compiles with (run as root).
+# Usage: scripts/install-deps.sh [--cross] [--fuzz]
+set -euo pipefail
+pkgs=(cmake ninja-build g++ ccache pkg-config libgtest-dev googletest libbenchmark-dev
+      libpng-dev libjpeg-dev python3-torch python3-numpy)
+for arg in "$@"; do
+  case "$arg" in
+    --cross) pkgs+=(g++-aarch64-linux-gnu qemu-user) ;;
+    --fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
+    *) echo "install-deps.sh: unknown option '$arg'" >&2; exit 2 ;;
+  esac
+done
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
