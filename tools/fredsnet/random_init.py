@@ -65,8 +65,17 @@ def calibrate(model: FreDSNet, rgb: torch.Tensor) -> None:
     is exactly what the rescaled model computes."""
     spectral = {id(m.midConv[0]) for m in model.modules() if isinstance(m, Spectra)}
     depth_conv = model.DepthEstimator.outDepthConv.Conv
+    class_conv = model.SemanticSegmentator.outSemanticConv.Conv
 
     def hook(conv, inputs, out):
+        if conv is class_conv:
+            # Per class, zero mean and unit spread: otherwise one class's offset wins the
+            # argmax nearly everywhere and the labels test little.
+            mean = out.mean(dim=(0, 2, 3))
+            s = 1.0 / out.std(dim=(0, 2, 3)).clamp_min(1e-12)
+            conv.weight.mul_(s.view(-1, 1, 1, 1))
+            conv.bias.sub_(mean).mul_(s)
+            return (out - mean.view(1, -1, 1, 1)) * s.view(1, -1, 1, 1)
         std = float(out.std())
         if not math.isfinite(std) or std == 0.0:
             return out

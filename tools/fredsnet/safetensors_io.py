@@ -31,7 +31,7 @@ def save(path: str, tensors: Dict[str, np.ndarray],
             raise TypeError("safetensors metadata values must be strings")
         header["__metadata__"] = dict(metadata)
     for name, arr in tensors.items():
-        arr = np.ascontiguousarray(arr)
+        arr = np.asarray(arr)
         dt = arr.dtype.newbyteorder("<") if arr.dtype.byteorder == ">" else arr.dtype
         if dt not in _NAMES:
             raise TypeError("tensor %r: unsupported dtype %s" % (name, arr.dtype))
