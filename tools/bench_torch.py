@@ -35,11 +35,16 @@ def main(argv=None) -> int:
     x = torch.rand(1, 3, cfg.input_h, cfg.input_w)
     with torch.no_grad():
         model(x)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(args.frames):
             model(x)
-        elapsed = time.perf_counter() - t0
+        elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
     ms = 1000.0 * elapsed / args.frames
+    busy = cpu / elapsed
+    if busy < 0.8 * args.threads:
+        # Other processes took the cores: the figure measures the machine, not the model.
+        print("bench_torch: warning: %.2f of %d threads busy on average; timing inflated"
+              % (busy, args.threads), file=sys.stderr)
     if args.json:
         print(json.dumps({"ms_per_frame": round(ms, 3), "threads": args.threads,
                           "frames": args.frames, "config": args.config}))
