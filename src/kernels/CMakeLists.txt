@@ -1,1 +1,23 @@
-# sources of src/kernels are added here
+# SPDX-License-Identifier: Apache-2.0
+set(panonav_kernels_sources
+  dispatch.cpp
+  f32_conv2d.cpp
+  f32_conv2d_pack.cpp
+  f32_conv2d_run.cpp
+  f32_conv2d_ukernel__scalar.cpp
+  reference/f32_conv2d__scalar.cpp)
+
+# Per-ISA files get their instruction-set flags alone; dispatch decides at run time whether
+# their functions may be called.
+if(PANONAV_ARCH_X86)
+  list(APPEND panonav_kernels_sources x86/f32_conv2d_ukernel__avx2.cpp
+       x86/f32_conv2d_ukernel__avx512f.cpp)
+  set_source_files_properties(x86/f32_conv2d_ukernel__avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(x86/f32_conv2d_ukernel__avx512f.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+elseif(PANONAV_ARCH_ARM64)
+  list(APPEND panonav_kernels_sources arm/f32_conv2d_ukernel__neon.cpp)
+endif()
+
+panonav_add_component(kernels ${panonav_kernels_sources})

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: Apache-2.0
+// AArch64 Advanced SIMD micro-kernels. The input value is loaded into lane 0 of a register and
+// used by FMLA-by-element, so a broadcast costs one scalar load and no shuffle.
+#include <arm_neon.h>
+
+#include "kernels/f32_conv2d_ukernel_body.hpp"
+
+namespace panonav::kernels {
+namespace {
+
+struct NeonTraits {
+  using V = float32x4_t;
+  using B = float;
+  static constexpr std::size_t kLanes = 4;
+  static V zero() { return vdupq_n_f32(0.0f); }
+  static V load(const float* p) { return vld1q_f32(p); }
+  static V loadu(const float* p) { return vld1q_f32(p); }
+  static V load_tail(const float* p, int n) {
+    float t[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (int i = 0; i < n; ++i) t[i] = p[i];
+    return vld1q_f32(t);
+  }
+  static void storeu(float* p, V v) { vst1q_f32(p, v); }
+  static void store_tail(float* p, V v, int n) {
+    float t[4];
+    vst1q_f32(t, v);
+    for (int i = 0; i < n; ++i) p[i] = t[i];
+  }
+  static B bcast(const float* p) { return *p; }
+  static V fmadd(B a, V b, V c) { return vfmaq_n_f32(c, b, a); }
+  static V add(V a, V b) { return vaddq_f32(a, b); }
+  static V relu(V v) { return vmaxq_f32(v, vdupq_n_f32(0.0f)); }
+  static V prelu(V v, V s) {
+    return vbslq_f32(vcgtq_f32(v, vdupq_n_f32(0.0f)), v, vmulq_f32(v, s));
+  }
+};
+
+}  // namespace
+
+void f32_conv2d_ukernel_6x16__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_tile_dispatch<NeonTraits, 6, 4>(p);
+}
+
+void f32_conv2d_ukernel_12x8__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_tile_dispatch<NeonTraits, 12, 2>(p);
+}
+
+}  // namespace panonav::kernels

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: Apache-2.0
+// Which instruction sets this build and this CPU can run, decided once per process. Kernels are
+// chosen from this at start-up (packing), never per call.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+#include "panonav/status.hpp"
+
+namespace panonav::kernels {
+
+enum class Isa : std::uint8_t {
+  kScalar,  // portable C++, every target
+  kAvx2,    // x86-64 AVX2 + FMA3
+  kAvx512,  // x86-64 AVX-512F (+ AVX2, FMA3)
+  kNeon,    // aarch64 Advanced SIMD (baseline there)
+};
+
+// "scalar", "avx2", "avx512", "neon": the spellings PANONAV_ISA accepts.
+const char* isa_name(Isa isa);
+Result<Isa> parse_isa(std::string_view name);
+
+// True if this binary contains kernels for `isa` and the CPU (and OS) can execute them.
+bool isa_usable(Isa isa);
+
+// Every usable ISA, best first; always ends with kScalar. Tests iterate it to cover each variant.
+std::span<const Isa> usable_isas();
+
+// The best usable ISA of this CPU (ignores PANONAV_ISA).
+Isa best_isa();
+
+// best_isa(), unless the environment variable PANONAV_ISA names another: then that one if it is
+// usable, or an error that says why not (unknown name, not built for this architecture, or not
+// supported by this CPU). Call it at start-up and report the Status.
+Result<Isa> selected_isa();
+
+}  // namespace panonav::kernels

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: Apache-2.0
+// The per-frame side of the packed convolution. A task owns a range of pixel tiles and a range
+// of cout blocks; for each reduction chunk it sweeps its tiles, builds each tile's indirection
+// table (one input pointer per pixel and tap, zero padding pointing at a zero row, circular
+// padding wrapping) and runs the micro-kernel once per block. No allocation, no failure.
+#include <cassert>
+#include <cstddef>
+#include <cstdint>
+
+#include "kernels/f32_conv2d.hpp"
+#include "kernels/f32_conv2d_layout.hpp"
+#include "kernels/f32_conv2d_ukernel.hpp"
+
+namespace panonav::kernels {
+namespace {
+
+// Source row/column of padded coordinate i, or -1 for zero padding. The modulo runs only on
+// the border, so the common case costs a compare.
+inline int source_index(int i, int n, Padding padding) {
+  if (i >= 0 && i < n) return i;
+  if (padding == Padding::kZero) return -1;
+  const int r = i % n;
+  return r < 0 ? r + n : r;
+}
+
+// Fills a[t * m + i] for the taps that touch the input for at least one of the m pixels from
+// p0 on, and tap[t] with their indices. Taps that fall wholly in zero padding for every pixel
+// are left out, since they would only add zero products. Returns the number of taps kept.
+std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t in_stride,
+                             const float* zeros, std::size_t p0, std::size_t m, std::size_t c0,
+                             const float** a, std::uint32_t* tap) {
+  int iy0[kF32Conv2dMaxMr];
+  int ix0[kF32Conv2dMaxMr];
+  int oy = static_cast<int>(p0 / static_cast<std::size_t>(s.out_w));
+  int ox = static_cast<int>(p0 % static_cast<std::size_t>(s.out_w));
+  for (std::size_t i = 0; i < m; ++i) {
+    iy0[i] = oy * s.stride - s.pad;
+    ix0[i] = ox * s.stride - s.pad;
+    if (++ox == s.out_w) {
+      ox = 0;
+      ++oy;
+    }
+  }
+  const float* zero = zeros + c0;
+  const std::size_t row_floats = static_cast<std::size_t>(s.in_w) * in_stride;
+  std::size_t n = 0;
+  for (int ky = 0; ky < s.kh; ++ky) {
+    const float* row[kF32Conv2dMaxMr];
+    for (std::size_t i = 0; i < m; ++i) {
+      const int iy = source_index(iy0[i] + ky, s.in_h, s.padding);
+      row[i] = iy < 0 ? nullptr : in + static_cast<std::size_t>(iy) * row_floats + c0;
+    }
+    for (int kx = 0; kx < s.kw; ++kx) {
+      const float** dst = a + n * m;
+      bool any = false;
+      for (std::size_t i = 0; i < m; ++i) {
+        const int ix = source_index(ix0[i] + kx, s.in_w, s.padding);
+        if (row[i] != nullptr && ix >= 0) {
+          dst[i] = row[i] + static_cast<std::size_t>(ix) * in_stride;
+          any = true;
+        } else {
+          dst[i] = zero;
+        }
+      }
+      if (any) tap[n++] = static_cast<std::uint32_t>(ky * s.kw + kx);
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+void f32_conv2d_run(const PackedConv2d& packed, const Conv2dArgs& args, const F32Conv2dTasks& tasks,
+                    int task, void* scratch) {
+  assert(packed.ukernel != nullptr && scratch != nullptr);
+  assert(task >= 0 && task < tasks.count());
+  const Conv2dShape& s = packed.shape;
+  const F32Conv2dUkernel& k = *packed.ukernel;
+  const int bg = task % tasks.block_groups;
+  const int tg = task / tasks.block_groups;
+  const int b_begin =
+      static_cast<int>(static_cast<long long>(packed.blocks) * bg / tasks.block_groups);
+  const int b_end =
+      static_cast<int>(static_cast<long long>(packed.blocks) * (bg + 1) / tasks.block_groups);
+  const int t_begin =
+      static_cast<int>(static_cast<long long>(packed.tiles) * tg / tasks.tile_groups);
+  const int t_end =
+      static_cast<int>(static_cast<long long>(packed.tiles) * (tg + 1) / tasks.tile_groups);
+
+  const std::size_t taps = static_cast<std::size_t>(s.kh) * s.kw;
+  const auto** a = static_cast<const float**>(scratch);
+  auto* tap = reinterpret_cast<std::uint32_t*>(a + taps * k.mr);
+  const std::size_t pixels = static_cast<std::size_t>(s.out_h) * s.out_w;
+  const std::size_t block_floats = taps * s.cin * k.nr;
+
+  F32Conv2dMicroArgs p;
+  p.a = a;
+  p.tap = tap;
+  p.c_stride = args.out_pixel_stride;
+  p.activation = packed.activation;
+  p.residual_mode = packed.residual_mode;
+  p.r_stride = args.residual_pixel_stride;
+  p.r_scale = args.residual_scale;
+
+  for (int chunk = 0; chunk < packed.chunks; ++chunk) {
+    const std::size_t c0 = static_cast<std::size_t>(chunk) * packed.kc;
+    const std::size_t kcc = s.cin - c0 < static_cast<std::size_t>(packed.kc)
+                                ? s.cin - c0
+                                : static_cast<std::size_t>(packed.kc);
+    const bool first = chunk == 0;
+    p.kc = kcc;
+    p.load_c = !first || args.accumulate;
+    p.last = chunk + 1 == packed.chunks;
+    for (int g0 = b_begin; g0 < b_end; g0 += packed.group_blocks) {
+      const int g1 = g0 + packed.group_blocks < b_end ? g0 + packed.group_blocks : b_end;
+      for (int t = t_begin; t < t_end; ++t) {
+        const std::size_t p0 = static_cast<std::size_t>(t) * k.mr;
+        const std::size_t m = pixels - p0 < static_cast<std::size_t>(k.mr)
+                                  ? pixels - p0
+                                  : static_cast<std::size_t>(k.mr);
+        p.m = m;
+        p.n_taps =
+            build_tile_table(s, args.in, args.in_pixel_stride, packed.zeros, p0, m, c0, a, tap);
+        for (int b = g0; b < g1; ++b) {
+          const std::size_t co = static_cast<std::size_t>(b) * k.nr;
+          const std::size_t width = f32_conv2d_block_width(s, k, b);
+          p.nc = f32_conv2d_block_channels(s, k.nr, b);
+          p.w = packed.weights + block_floats * b + taps * c0 * width;
+          p.c = args.out + p0 * args.out_pixel_stride + co;
+          p.bias = first && packed.bias != nullptr ? packed.bias + co : nullptr;
+          p.slopes = packed.slopes != nullptr ? packed.slopes + co : nullptr;
+          p.r = args.residual != nullptr ? args.residual + p0 * args.residual_pixel_stride + co
+                                         : nullptr;
+          k.fn(p);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace panonav::kernels

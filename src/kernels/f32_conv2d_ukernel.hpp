@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: Apache-2.0
+// The contract between the convolution driver (f32_conv2d.cpp) and its micro-kernels: one call
+// computes one register tile of m consecutive output pixels x nc output channels over one
+// reduction chunk. Micro-kernels are plain functions: no allocation, no dispatch, no state.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "kernels/conv2d.hpp"
+#include "kernels/f32_conv2d.hpp"
+
+namespace panonav::kernels {
+
+struct F32Conv2dMicroArgs {
+  // Input: for each of n_taps active taps, m pointers (one per output pixel), already offset to
+  // the chunk's first channel; a padding tap points at zeros. a[t * m + i].
+  const float* const* a = nullptr;
+  const std::uint32_t* tap = nullptr;  // [n_taps] tap index within the packed chunk
+  std::size_t n_taps = 0;
+  std::size_t kc = 0;  // channels in this chunk
+  // Packed weights of this block and chunk: [tap][kc][nrb], nrb = nc rounded up to vw, aligned
+  // to the vector size.
+  const float* w = nullptr;
+  std::size_t m = 0;   // pixels, 1..mr
+  std::size_t nc = 0;  // output channels, 1..nr
+  // Output tile: pixel i, channel j at c[i * c_stride + j].
+  float* c = nullptr;
+  std::size_t c_stride = 0;
+  bool load_c = false;          // start from c (a partial sum, or accumulate) instead of zero
+  const float* bias = nullptr;  // [nrb], added before the first product; nullptr: none
+  bool last = false;            // final chunk: apply the epilogue; otherwise store the raw sum
+  Activation activation = Activation::kNone;
+  const float* slopes = nullptr;  // [nrb] for kPrelu
+  ResidualMode residual_mode = ResidualMode::kNone;
+  const float* r = nullptr;  // residual pixel i, channel j at r[i * r_stride + j]
+  std::size_t r_stride = 0;
+  float r_scale = 1.0f;
+};
+
+// Declarations of every micro-kernel, from the one list.
+#define PANONAV_F32_CONV2D_UKERNEL(isa, mr, nr, vw, fn) void fn(const F32Conv2dMicroArgs& p);
+#include "kernels/f32_conv2d_ukernels.inc"
+#undef PANONAV_F32_CONV2D_UKERNEL
+
+}  // namespace panonav::kernels
