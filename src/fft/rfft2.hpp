@@ -4,6 +4,14 @@
 // W >= 2. The spectrum is stored the way FreDSNet consumes it: a real NHWC tensor of shape
 // H x 2*Wf x C with Wf = W/2 + 1, real parts in columns [0, Wf) and imaginary parts in
 // columns [Wf, 2*Wf).
+//
+// Memory: the plan is a small handle onto `persistent`, which must outlive it (copies share
+// it). `persistent` must be 64-byte aligned; `scratch` may have any alignment, but 64 bytes
+// keeps the vector loads aligned. A scratch smaller than scratch_bytes(h, w, c_end - c_begin)
+// is a contract violation and aborts (instead of writing out of bounds).
+// Views: pixel (y, x) of a view starts at base + (y * width + x) * pixel_stride, channel c at
+// + c; rows are dense. `in` and `out` must not overlap. forward() uses `out` as its
+// intermediate, so only the channels [c_begin, c_end) of `out` are written, and nothing else.
 #pragma once
 
 #include <cstddef>
@@ -18,10 +26,12 @@ class Rfft2Plan {
   // Persistent storage (twiddles, factorisations) for an H x W plan, in bytes.
   static std::size_t persistent_bytes(int h, int w);
   // Scratch one caller needs to transform up to `channels` channels in one call, in bytes.
+  // Both return 0 for sizes init() would reject.
   static std::size_t scratch_bytes(int h, int w, int channels);
 
   // Builds the plan inside `persistent` (at least persistent_bytes(h, w), 64-byte aligned).
-  // No heap allocation. Fails with InvalidArgument for odd W or non-positive sizes.
+  // No heap allocation. Fails with InvalidArgument for odd W, non-positive sizes, sizes above
+  // 2^20 or a misaligned span, and with ResourceExhausted for a span that is too small.
   Status init(int h, int w, std::span<std::byte> persistent);
 
   int height() const { return h_; }
