@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: Apache-2.0
+// A read-only memory mapping of a whole file, unmapped when the owner goes away. The one
+// place in src/model that talks to the operating system.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+
+#include "panonav/status.hpp"
+
+namespace panonav {
+
+class FileMapping {
+ public:
+  // Maps `path` read-only. An empty file gives an empty mapping (mmap cannot map 0 bytes).
+  // Errors: NotFound if the path does not exist, IoError for any other refusal (including
+  // a path that is not a regular file), each naming the path and the system's reason.
+  static Result<FileMapping> open(const std::string& path);
+
+  FileMapping() = default;
+  FileMapping(FileMapping&& other) noexcept;
+  FileMapping& operator=(FileMapping&& other) noexcept;
+  FileMapping(const FileMapping&) = delete;
+  FileMapping& operator=(const FileMapping&) = delete;
+  ~FileMapping();
+
+  // Valid while this object lives. If another process truncates the file meanwhile, reading
+  // the lost pages raises SIGBUS: a mapping cannot defend against that.
+  std::span<const std::byte> bytes() const { return {data_, size_}; }
+
+ private:
+  FileMapping(const std::byte* data, std::size_t size) : data_(data), size_(size) {}
+  void reset();
+
+  const std::byte* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace panonav

@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: Apache-2.0
+// The architecture configuration stored under the "panonav" metadata key (MODEL_FORMAT.md).
+// Every key is required and checked: a silent default here would build a different network
+// from the one the weights were trained for.
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <string>
+#include <string_view>
+
+#include "model/json.hpp"
+#include "panonav/model.hpp"
+
+namespace panonav {
+namespace {
+
+constexpr std::string_view kFormat = "panonav.fredsnet";
+constexpr std::int64_t kVersion = 1;
+
+constexpr std::array<std::string_view, 15> kKeys = {
+    "format",       "version", "precision",    "backbone",   "stem_width",
+    "stage_planes", "latent",  "decoder_tail", "head_width", "num_classes",
+    "input_h",      "input_w", "mean",         "std",        "class_names"};
+
+std::string found(const json::Value& v) {
+  if (v.is_number()) return v.text();
+  if (v.is_string()) return "\"" + v.text() + "\"";
+  return json::kind_name(v.kind());
+}
+
+class ConfigReader {
+ public:
+  explicit ConfigReader(const json::Value& root) : root_(root) {}
+
+  Status check_keys() const {
+    for (const json::Member& m : root_.members()) {
+      bool known = false;
+      for (std::string_view k : kKeys) known = known || m.key == k;
+      if (!known) return invalid_argument("config: unknown key '" + m.key + "'");
+    }
+    for (std::string_view k : kKeys) {
+      if (root_.find(k) == nullptr) {
+        return invalid_argument("config: missing key '" + std::string(k) + "'");
+      }
+    }
+    return Status::ok();
+  }
+
+  const json::Value& at(std::string_view key) const { return *root_.find(key); }
+
+  static Status bad(const std::string& key, const std::string& expected, const json::Value& v) {
+    return invalid_argument("config key '" + key + "': expected " + expected + ", found " +
+                            found(v));
+  }
+
+  static Result<std::string> string_value(const std::string& key, const json::Value& v) {
+    if (!v.is_string()) return bad(key, "a string", v);
+    return v.text();
+  }
+
+  static Result<int> int_value(const std::string& key, const json::Value& v, int lo, int hi,
+                               const std::string& expected) {
+    const std::optional<std::int64_t> n = v.as_int64();
+    if (!n || *n < lo || *n > hi) return bad(key, expected, v);
+    return static_cast<int>(*n);
+  }
+
+  static Result<int> width_value(const std::string& key, const json::Value& v) {
+    PANONAV_ASSIGN_OR_RETURN(int w, int_value(key, v, 1, kMaxWidth, kWidthRule));
+    if (w % 4 != 0) return bad(key, kWidthRule, v);
+    return w;
+  }
+
+  static Result<int> size_value(const std::string& key, const json::Value& v) {
+    PANONAV_ASSIGN_OR_RETURN(int s, int_value(key, v, 1, kMaxInputSize, kSizeRule));
+    if (s % 32 != 0) return bad(key, kSizeRule, v);
+    return s;
+  }
+
+  static Status array_of(const std::string& key, const json::Value& v, std::size_t n) {
+    if (!v.is_array()) return bad(key, "an array of " + std::to_string(n), v);
+    if (v.items().size() != n) {
+      return invalid_argument("config key '" + key + "': expected " + std::to_string(n) +
+                              " entries, found " + std::to_string(v.items().size()));
+    }
+    return Status::ok();
+  }
+
+  template <std::size_t N>
+  Result<std::array<int, N>> widths(const std::string& key) const {
+    const json::Value& v = at(key);
+    PANONAV_RETURN_IF_ERROR(array_of(key, v, N));
+    std::array<int, N> out{};
+    for (std::size_t i = 0; i < N; ++i) {
+      PANONAV_ASSIGN_OR_RETURN(out[i], width_value(indexed(key, i), v.items()[i]));
+    }
+    return out;
+  }
+
+  Result<std::array<float, 3>> floats3(const std::string& key, bool positive) const {
+    const json::Value& v = at(key);
+    PANONAV_RETURN_IF_ERROR(array_of(key, v, 3));
+    std::array<float, 3> out{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const json::Value& x = v.items()[i];
+      const std::string expected = positive ? "a positive number" : "a finite number";
+      if (!x.is_number() || std::fabs(x.as_double()) > FLT_MAX) {
+        return bad(indexed(key, i), expected, x);
+      }
+      out[i] = static_cast<float>(x.as_double());
+      // Checked after rounding: 1e-50 is positive as a double but 0 as a float.
+      if (positive && !(out[i] > 0.0f)) return bad(indexed(key, i), expected, x);
+    }
+    return out;
+  }
+
+  static std::string indexed(const std::string& key, std::size_t i) {
+    return key + "[" + std::to_string(i) + "]";
+  }
+
+  static constexpr int kMaxWidth = 65536;
+  static constexpr int kMaxInputSize = 16384;
+  static constexpr const char* kWidthRule = "a positive multiple of 4 (at most 65536)";
+  static constexpr const char* kSizeRule = "a positive multiple of 32 (at most 16384)";
+
+ private:
+  const json::Value& root_;
+};
+
+}  // namespace
+
+Result<FredsnetConfig> parse_fredsnet_config(std::string_view text) {
+  Result<json::Value> parsed = json::parse(text);
+  if (!parsed.is_ok())
+    return invalid_argument("config is not valid JSON: " + parsed.status().message());
+  const json::Value& root = *parsed;
+  if (!root.is_object()) {
+    return invalid_argument(std::string("config: expected a JSON object, found ") +
+                            json::kind_name(root.kind()));
+  }
+  const ConfigReader r(root);
+  PANONAV_RETURN_IF_ERROR(r.check_keys());
+
+  FredsnetConfig c;
+  PANONAV_ASSIGN_OR_RETURN(std::string format, r.string_value("format", r.at("format")));
+  if (format != kFormat) {
+    return ConfigReader::bad("format", "\"" + std::string(kFormat) + "\"", r.at("format"));
+  }
+  const json::Value& version = r.at("version");
+  if (!version.as_int64()) return ConfigReader::bad("version", "an integer", version);
+  if (*version.as_int64() != kVersion) {
+    return unsupported("config key 'version': this reader knows version " +
+                       std::to_string(kVersion) + ", found " + version.text());
+  }
+  PANONAV_ASSIGN_OR_RETURN(c.precision, r.string_value("precision", r.at("precision")));
+  if (c.precision != "fp32") {
+    return unsupported(
+        "config key 'precision': expected \"fp32\" (the only precision of "
+        "stored weights this reader supports), found \"" +
+        c.precision + "\"");
+  }
+
+  PANONAV_ASSIGN_OR_RETURN(std::string backbone, r.string_value("backbone", r.at("backbone")));
+  if (backbone == "resnet18") {
+    c.backbone = Backbone::kResNet18;
+  } else if (backbone == "resnet34") {
+    c.backbone = Backbone::kResNet34;
+  } else if (backbone == "resnet50") {
+    c.backbone = Backbone::kResNet50;
+  } else {
+    return ConfigReader::bad("backbone", "one of \"resnet18\", \"resnet34\", \"resnet50\"",
+                             r.at("backbone"));
+  }
+
+  PANONAV_ASSIGN_OR_RETURN(c.stem_width,
+                           ConfigReader::width_value("stem_width", r.at("stem_width")));
+  PANONAV_ASSIGN_OR_RETURN(c.stage_planes, r.widths<4>("stage_planes"));
+  PANONAV_ASSIGN_OR_RETURN(c.latent, ConfigReader::width_value("latent", r.at("latent")));
+  PANONAV_ASSIGN_OR_RETURN(c.decoder_tail, r.widths<2>("decoder_tail"));
+  PANONAV_ASSIGN_OR_RETURN(c.head_width,
+                           ConfigReader::width_value("head_width", r.at("head_width")));
+  PANONAV_ASSIGN_OR_RETURN(
+      c.num_classes,
+      ConfigReader::int_value("num_classes", r.at("num_classes"), 1, 255, "an integer in 1..255"));
+  PANONAV_ASSIGN_OR_RETURN(c.input_h, ConfigReader::size_value("input_h", r.at("input_h")));
+  PANONAV_ASSIGN_OR_RETURN(c.input_w, ConfigReader::size_value("input_w", r.at("input_w")));
+  PANONAV_ASSIGN_OR_RETURN(c.mean, r.floats3("mean", false));
+  PANONAV_ASSIGN_OR_RETURN(c.std, r.floats3("std", true));
+
+  const json::Value& names = r.at("class_names");
+  PANONAV_RETURN_IF_ERROR(
+      ConfigReader::array_of("class_names", names, static_cast<std::size_t>(c.num_classes)));
+  for (std::size_t i = 0; i < names.items().size(); ++i) {
+    PANONAV_ASSIGN_OR_RETURN(
+        std::string name,
+        ConfigReader::string_value(ConfigReader::indexed("class_names", i), names.items()[i]));
+    c.class_names.push_back(std::move(name));
+  }
+  return c;
+}
+
+}  // namespace panonav
