@@ -1,31 +1,55 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "nn/conv_runner.hpp"
 
-#include <algorithm>
+#include <utility>
 
 namespace panonav::nn {
 
-Result<ConvRunner> ConvRunner::create(ConvLayer& layer, const EngineOptions&) {
+Result<kernels::Isa> choose_isa(const std::string& name) {
+  if (name.empty()) return kernels::selected_isa();
+  PANONAV_ASSIGN_OR_RETURN(kernels::Isa isa, kernels::parse_isa(name));
+  if (!kernels::isa_usable(isa)) {
+    return unsupported(std::string("ISA '") + name + "' is not usable on this CPU or build");
+  }
+  return isa;
+}
+
+std::size_t ConvRunner::packed_bytes(const ConvLayer& layer, kernels::Isa isa) {
+  const kernels::F32Conv2dUkernel* k = kernels::f32_conv2d_choose(layer.shape, isa);
+  return k == nullptr ? 0 : kernels::f32_conv2d_packed_bytes(layer.shape, *k);
+}
+
+Result<ConvRunner> ConvRunner::create(ConvLayer& layer, kernels::Isa isa, int threads) {
+  PANONAV_RETURN_IF_ERROR(kernels::f32_conv2d_check_shape(layer.shape));
+  const kernels::F32Conv2dUkernel* k = kernels::f32_conv2d_choose(layer.shape, isa);
+  if (k == nullptr) {
+    return unsupported(std::string("no fp32 convolution kernel for ISA ") + kernels::isa_name(isa));
+  }
   ConvRunner r;
-  r.layer_ = &layer;
-  r.params_ = layer.params();
-  r.weight_bytes_ =
-      (layer.weights.size() + layer.bias.size() + layer.slopes.size()) * sizeof(float);
+  r.packed_storage_ = AlignedBuffer(kernels::f32_conv2d_packed_bytes(layer.shape, *k));
+  if (r.packed_storage_.failed()) return resource_exhausted("cannot allocate packed weights");
+  PANONAV_RETURN_IF_ERROR(
+      kernels::f32_conv2d_pack(layer.params(), *k, r.packed_storage_.span(), &r.packed_));
+  r.tasks_ = kernels::f32_conv2d_tasks(r.packed_, threads);
+  r.scratch_per_worker_ = align_up(kernels::f32_conv2d_scratch_bytes(r.packed_));
+  r.scratch_ = AlignedBuffer(r.scratch_per_worker_ * static_cast<std::size_t>(threads));
+  // The packed copy is all the run needs; the reference layout is start-up memory only.
+  std::vector<float>().swap(layer.weights);
+  std::vector<float>().swap(layer.bias);
+  std::vector<float>().swap(layer.slopes);
   return r;
 }
 
-std::size_t ConvRunner::packed_bytes(const ConvLayer& layer, const std::string&) {
-  const auto& s = layer.shape;
-  return static_cast<std::size_t>(s.cout) * s.kh * s.kw * s.cin * sizeof(float);
+Status ConvRunner::check(const kernels::Conv2dArgs& args) const {
+  return kernels::f32_conv2d_check_args(packed_, args);
 }
 
 void ConvRunner::run(const kernels::Conv2dArgs& args, ThreadPool& pool) const {
-  const int rows = params_.shape.out_h;
-  const int tasks = std::min(rows, pool.threads() * 4);
-  pool.run(tasks, [&](int t, int) {
-    const int b = static_cast<int>(static_cast<long long>(rows) * t / tasks);
-    const int e = static_cast<int>(static_cast<long long>(rows) * (t + 1) / tasks);
-    kernels::f32_conv2d__scalar(params_, args, b, e);
+  std::byte* scratch = scratch_.data();
+  const std::size_t per = scratch_per_worker_;
+  pool.run(tasks_.count(), [&](int t, int worker) {
+    kernels::f32_conv2d_run(packed_, args, tasks_, t,
+                            scratch + static_cast<std::size_t>(worker) * per);
   });
 }
 

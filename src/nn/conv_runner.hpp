@@ -6,28 +6,38 @@
 
 #include <string>
 
+#include "base/aligned_buffer.hpp"
 #include "base/thread_pool.hpp"
 #include "kernels/conv2d.hpp"
+#include "kernels/dispatch.hpp"
+#include "kernels/f32_conv2d.hpp"
 #include "nn/graph.hpp"
-#include "panonav/engine.hpp"
 #include "panonav/status.hpp"
 
 namespace panonav::nn {
 
 class ConvRunner {
  public:
-  // Packs `layer` (and releases its reference weights when the packed form replaces them).
-  static Result<ConvRunner> create(ConvLayer& layer, const EngineOptions& options);
-  static std::size_t packed_bytes(const ConvLayer& layer, const std::string& isa);
+  // Packs `layer` for `isa` and releases its reference weights, which the packed form
+  // replaces.
+  static Result<ConvRunner> create(ConvLayer& layer, kernels::Isa isa, int threads);
+  static std::size_t packed_bytes(const ConvLayer& layer, kernels::Isa isa);
 
+  // Per frame: no allocation. args must match the layer (checked once by bind()).
   void run(const kernels::Conv2dArgs& args, ThreadPool& pool) const;
-  std::size_t weight_bytes() const { return weight_bytes_; }
-  const char* isa_name() const { return "scalar"; }
+  Status check(const kernels::Conv2dArgs& args) const;
+  std::size_t weight_bytes() const { return packed_storage_.size(); }
+  const char* ukernel_name() const { return packed_.ukernel->name; }
 
  private:
-  const ConvLayer* layer_ = nullptr;
-  kernels::Conv2dParams params_;
-  std::size_t weight_bytes_ = 0;
+  AlignedBuffer packed_storage_;
+  AlignedBuffer scratch_;
+  std::size_t scratch_per_worker_ = 0;
+  kernels::PackedConv2d packed_;
+  kernels::F32Conv2dTasks tasks_;
 };
+
+// The ISA named by options ("" = best for this CPU, or PANONAV_ISA), or why it cannot be used.
+Result<kernels::Isa> choose_isa(const std::string& name);
 
 }  // namespace panonav::nn

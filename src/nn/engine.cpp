@@ -86,6 +86,7 @@ struct Engine::Impl {
   std::unique_ptr<ThreadPool> pool;
   std::vector<LayerProfile> profile;
   std::size_t weight_bytes = 0;
+  kernels::Isa isa = kernels::Isa::kScalar;
 
   kernels::F32View view(nn::TensorRef r) const {
     const nn::TensorDesc& d = graph.tensors[static_cast<std::size_t>(r.tensor)];
@@ -109,6 +110,23 @@ struct Engine::Impl {
     });
   }
 
+  kernels::Conv2dArgs conv_args(const Op& op) const {
+    kernels::Conv2dArgs args;
+    const kernels::F32View in = view(op.in), out = view(op.out);
+    args.in = in.data;
+    args.in_pixel_stride = in.pixel_stride;
+    args.out = out.data;
+    args.out_pixel_stride = out.pixel_stride;
+    args.accumulate = op.accumulate;
+    if (op.residual.valid()) {
+      const kernels::F32View r = view(op.residual);
+      args.residual = r.data;
+      args.residual_pixel_stride = r.pixel_stride;
+      args.residual_scale = op.residual_scale;
+    }
+    return args;
+  }
+
   void run_op(const Op& op, const float* rgb, std::size_t row_stride);
 };
 
@@ -122,23 +140,9 @@ void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride
       });
       break;
     }
-    case OpKind::kConv: {
-      kernels::Conv2dArgs args;
-      const kernels::F32View in = view(op.in), out = view(op.out);
-      args.in = in.data;
-      args.in_pixel_stride = in.pixel_stride;
-      args.out = out.data;
-      args.out_pixel_stride = out.pixel_stride;
-      args.accumulate = op.accumulate;
-      if (op.residual.valid()) {
-        const kernels::F32View r = view(op.residual);
-        args.residual = r.data;
-        args.residual_pixel_stride = r.pixel_stride;
-        args.residual_scale = op.residual_scale;
-      }
-      convs[static_cast<std::size_t>(op.conv)].run(args, *pool);
+    case OpKind::kConv:
+      convs[static_cast<std::size_t>(op.conv)].run(conv_args(op), *pool);
       break;
-    }
     case OpKind::kMaxPool: {
       const kernels::F32View in = view(op.in), out = view(op.out);
       for_rows(out.h, [&](int b, int e) { kernels::f32_maxpool3x3s2p1__scalar(in, out, b, e); });
@@ -200,8 +204,8 @@ Result<Engine::Plan> Engine::plan(const FredsnetConfig& config, const EngineOpti
   p.memory.arena_bytes = mp.arena_bytes;
   p.memory.arena_lower_bound_bytes = mp.lower_bound_bytes;
   p.memory.weight_bytes = fft_bytes(g);
-  for (const auto& c : g.convs)
-    p.memory.weight_bytes += nn::ConvRunner::packed_bytes(c, options.isa);
+  PANONAV_ASSIGN_OR_RETURN(kernels::Isa isa, nn::choose_isa(options.isa));
+  for (const auto& c : g.convs) p.memory.weight_bytes += nn::ConvRunner::packed_bytes(c, isa);
   p.macs_per_frame = g.total_macs();
   return p;
 }
@@ -248,11 +252,19 @@ Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
   }
   impl->weight_bytes = impl->fft_storage.size();
 
+  PANONAV_ASSIGN_OR_RETURN(impl->isa, nn::choose_isa(options.isa));
   impl->convs.reserve(impl->graph.convs.size());
   for (auto& layer : impl->graph.convs) {
-    PANONAV_ASSIGN_OR_RETURN(nn::ConvRunner runner, nn::ConvRunner::create(layer, options));
+    PANONAV_ASSIGN_OR_RETURN(nn::ConvRunner runner,
+                             nn::ConvRunner::create(layer, impl->isa, options.threads));
     impl->weight_bytes += runner.weight_bytes();
     impl->convs.push_back(std::move(runner));
+  }
+  // Every binding is fixed once the arena is: check each now, never per frame.
+  for (const Op& op : impl->graph.ops) {
+    if (op.kind != OpKind::kConv) continue;
+    PANONAV_RETURN_IF_ERROR(
+        impl->convs[static_cast<std::size_t>(op.conv)].check(impl->conv_args(op)));
   }
   impl->pool = std::make_unique<ThreadPool>(options.threads);
   impl->profile.resize(options.profile ? impl->graph.ops.size() : 0);
@@ -311,7 +323,7 @@ int Engine::threads() const {
   return impl_->pool->threads();
 }
 const char* Engine::isa_name() const {
-  return impl_->convs.empty() ? "scalar" : impl_->convs.front().isa_name();
+  return kernels::isa_name(impl_->isa);
 }
 std::span<const LayerProfile> Engine::profile() const {
   return impl_->profile;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Offsets for every activation buffer in one arena, from the buffers' lifetimes.
 //
-// Greedy by size, as TensorFlow Lite Micro plans: buffers are placed largest first; each goes
+// Greedy, as TensorFlow Lite Micro plans: buffers are placed one by one (largest first, and a
+// few other orders, keeping the smallest result); each goes
 // at the lowest 64-byte aligned offset where it overlaps no already placed buffer whose
 // lifetime (first..last op, inclusive) intersects its own. The lower bound is the largest sum
 // of sizes alive at any one op: no plan can be smaller.

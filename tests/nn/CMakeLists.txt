@@ -7,3 +7,10 @@ panonav_add_test(nn_pointwise_test pointwise_test.cpp
   ${PROJECT_SOURCE_DIR}/src/kernels/reference/f32_add__scalar.cpp
   ${PROJECT_SOURCE_DIR}/src/kernels/reference/f32_argmax_u8__scalar.cpp
   LINK panonav_base)
+panonav_add_test(nn_parity_test parity_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp)
+if(PANONAV_LONG_TESTS)
+  add_test(NAME nn_parity_published
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_long_parity.sh $<TARGET_FILE:nn_parity_test>
+                   ${CMAKE_BINARY_DIR}/long-fixtures)
+  set_tests_properties(nn_parity_published PROPERTIES LABELS long TIMEOUT 3600)
+endif()
