@@ -70,7 +70,11 @@ foreach(dir base kernels fft model nn vision nav)
   endif()
 endforeach()
 
+
+add_subdirectory(platform/replay)
+
 if(PANONAV_BUILD_CLI)
+  include(GNUInstallDirs)
   add_subdirectory(src/app)
 endif()
 

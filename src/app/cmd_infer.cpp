@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: Apache-2.0
+// `panonav infer MODEL IMAGE --out DIR [--threads N]`: one panorama through the engine, writing
+// DIR/depth.npy (H x W, metres), DIR/logits.npy (C x H x W, as the network outputs them),
+// DIR/labels.png (class ids), DIR/depth.png (colour map) and DIR/semantic.png (class colours).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "app/cli_args.hpp"
+#include "app/commands.hpp"
+#include "panonav/engine.hpp"
+#include "panonav/model.hpp"
+#include "replay/image_file.hpp"
+#include "replay/npy_file.hpp"
+#include "vision/colormap.hpp"
+#include "vision/resize.hpp"
+
+namespace panonav::app {
+namespace {
+
+Result<vision::ResizeFilter> parse_filter(const std::string& name) {
+  if (name == "bicubic") return vision::ResizeFilter::kBicubic;
+  if (name == "bilinear") return vision::ResizeFilter::kBilinear;
+  if (name == "area") return vision::ResizeFilter::kArea;
+  return invalid_argument("--resize must be bicubic, bilinear or area, got '" + name + "'");
+}
+
+Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
+  const auto H = static_cast<std::size_t>(out.height);
+  const auto W = static_cast<std::size_t>(out.width);
+  const auto C = static_cast<std::size_t>(out.classes);
+  const std::size_t depth_shape[2] = {H, W};
+  PANONAV_RETURN_IF_ERROR(replay::write_npy_f32(dir + "/depth.npy", depth_shape,
+                                                std::span<const float>(out.depth, H * W)));
+  // The engine is NHWC; the network's (and PyTorch's) output layout is C x H x W.
+  std::vector<float> chw(C * H * W);
+  for (std::size_t p = 0; p < H * W; ++p) {
+    for (std::size_t c = 0; c < C; ++c) chw[c * H * W + p] = out.logits[p * C + c];
+  }
+  const std::size_t logit_shape[3] = {C, H, W};
+  PANONAV_RETURN_IF_ERROR(replay::write_npy_f32(dir + "/logits.npy", logit_shape, chw));
+
+  const vision::LabelView labels{out.labels, out.width, out.height, W};
+  PANONAV_RETURN_IF_ERROR(replay::write_png_gray(dir + "/labels.png", labels));
+
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage semantic, vision::RgbImage::create(out.width, out.height));
+  PANONAV_RETURN_IF_ERROR(vision::colorize_labels(labels, semantic.mutable_view()));
+  PANONAV_RETURN_IF_ERROR(replay::write_png_rgb(dir + "/semantic.png", semantic.view()));
+
+  // Colour range: the 99th percentile, so one far outlier does not wash the map out.
+  std::vector<float> sorted(out.depth, out.depth + H * W);
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() * 99 / 100),
+                   sorted.end());
+  const float max_m = std::max(0.1f, sorted[sorted.size() * 99 / 100]);
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage depth_rgb, vision::RgbImage::create(out.width, out.height));
+  const vision::DepthView depth{out.depth, out.width, out.height, W};
+  PANONAV_RETURN_IF_ERROR(vision::colorize_depth(depth, max_m, depth_rgb.mutable_view()));
+  return replay::write_png_rgb(dir + "/depth.png", depth_rgb.view());
+}
+
+}  // namespace
+
+int cmd_infer(int argc, char** argv) {
+  auto args = Args::parse(argc, argv, 2, {"out", "threads", "isa", "resize"}, {});
+  if (!args) return fail(args.status());
+  if (args->positional().size() != 2 || !args->has("out")) {
+    return usage(
+        "panonav infer MODEL IMAGE --out DIR [--threads N] [--isa NAME] "
+        "[--resize bicubic|bilinear|area]");
+  }
+  auto threads = args->get_int("threads", 1, 1, 256);
+  if (!threads) return fail(threads.status());
+  auto filter = parse_filter(args->get("resize", "bicubic"));
+  if (!filter) return fail(filter.status());
+  const std::string& model_path = args->positional()[0];
+  const std::string& image_path = args->positional()[1];
+  const std::string dir = args->get("out", "");
+
+  auto model = Model::load(model_path);
+  if (!model) return fail(model.status());
+  auto image = replay::read_image_file(image_path);
+  if (!image) return fail(image.status());
+  const FredsnetConfig& cfg = model->config();
+
+  // The network's input: float RGB in [0, 1] at the model's size (bicubic, as the authors).
+  vision::ResizeSpec spec;
+  spec.src_width = image->width();
+  spec.src_height = image->height();
+  spec.dst_width = cfg.input_w;
+  spec.dst_height = cfg.input_h;
+  spec.filter = *filter;
+  auto plan = vision::ResizePlan::create(spec);
+  if (!plan) return fail(plan.status());
+  std::vector<float> input(static_cast<std::size_t>(cfg.input_h) * cfg.input_w * 3);
+  vision::MutableFloatImageView dst{input.data(), cfg.input_w, cfg.input_h,
+                                    static_cast<std::size_t>(cfg.input_w) * 3};
+  if (Status s = plan->run(image->view(), dst); !s) return fail(s);
+
+  EngineOptions opts;
+  opts.threads = *threads;
+  opts.isa = args->get("isa", "");
+  auto engine = Engine::create(*model, opts);
+  if (!engine) return fail(engine.status());
+  InferenceOutputs out;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (Status s = engine->run(input.data(), 0, &out); !s) return fail(s);
+  const auto t1 = std::chrono::steady_clock::now();
+
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return fail(io_error("cannot create output folder '" + dir + "': " + ec.message()));
+  if (Status s = write_outputs(dir, out); !s) return fail(s);
+
+  // A one-line summary: time, depth range and the most common classes.
+  const std::size_t n = static_cast<std::size_t>(out.height) * out.width;
+  std::vector<std::size_t> hist(static_cast<std::size_t>(out.classes), 0);
+  for (std::size_t p = 0; p < n; ++p) ++hist[out.labels[p]];
+  const auto [dmin, dmax] = std::minmax_element(out.depth, out.depth + n);
+  std::printf("%s: %dx%d -> %dx%d, %.1f ms (%d thread(s), %s), depth %.2f..%.2f m, classes",
+              image_path.c_str(), image->width(), image->height(), out.width, out.height,
+              std::chrono::duration<double, std::milli>(t1 - t0).count(), engine->threads(),
+              engine->isa_name(), *dmin, *dmax);
+  for (int k = 0; k < 3; ++k) {
+    const auto it = std::max_element(hist.begin(), hist.end());
+    if (*it == 0) break;
+    const auto c = static_cast<std::size_t>(it - hist.begin());
+    const std::string name = c < cfg.class_names.size() ? cfg.class_names[c] : std::to_string(c);
+    std::printf(" %s %.1f%%", name.c_str(), 100.0 * static_cast<double>(*it) / static_cast<double>(n));
+    *it = 0;
+  }
+  std::printf(" -> %s\n", dir.c_str());
+  return 0;
+}
+
+}  // namespace panonav::app

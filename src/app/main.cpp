@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: Apache-2.0
+#include <cstdio>
+#include <cstring>
+
+#include "app/commands.hpp"
+
+namespace panonav::app {
+
+int fail(const Status& status) {
+  std::fprintf(stderr, "panonav: %s\n", status.to_string().c_str());
+  return 1;
+}
+
+int usage(const char* text) {
+  std::fprintf(stderr, "usage: %s\n", text);
+  return 2;
+}
+
+}  // namespace panonav::app
+
+int main(int argc, char** argv) {
+  using namespace panonav::app;
+  const char* kUsage =
+      "panonav COMMAND ...\n"
+      "  infer MODEL IMAGE --out DIR [--threads N]   depth, logits and labels of one panorama\n"
+      "  bench MODEL [--threads N] [--frames K] [--json]   time, MACs and memory per layer";
+  if (argc < 2) return usage(kUsage);
+  if (std::strcmp(argv[1], "infer") == 0) return cmd_infer(argc, argv);
+  if (std::strcmp(argv[1], "bench") == 0) return cmd_bench(argc, argv);
+  if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
+    std::printf("usage: %s\n", kUsage);
+    return 0;
+  }
+  std::fprintf(stderr, "panonav: unknown command '%s'\n", argv[1]);
+  return usage(kUsage);
+}
