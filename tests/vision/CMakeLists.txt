@@ -1,3 +1,20 @@
 # SPDX-License-Identifier: Apache-2.0
 panonav_add_test(vision_test image_test.cpp resize_test.cpp colormap_test.cpp allocation_counter.cpp
                  LINK panonav_vision panonav_base)
+
+# The file-format tests and the golden comparisons (which read .npy fixtures) need
+# platform/replay, which the root CMakeLists.txt adds.
+if(TARGET panonav_replay)
+  panonav_add_test(vision_golden_test resize_golden_test.cpp
+                   LINK panonav_vision panonav_replay panonav_base)
+  panonav_add_test(replay_npy_test npy_file_test.cpp LINK panonav_replay panonav_vision panonav_base)
+  if(PANONAV_WITH_IMAGE_IO)
+    panonav_add_test(replay_image_file_test image_file_test.cpp
+                     LINK panonav_replay panonav_vision panonav_base)
+  else()
+    panonav_add_test(replay_image_io_disabled_test image_io_disabled_test.cpp
+                     LINK panonav_replay panonav_vision panonav_base)
+  endif()
+else()
+  message(STATUS "tests/vision: panonav_replay is not built; golden and file tests are off")
+endif()

@@ -1,0 +1,20 @@
+# SPDX-License-Identifier: Apache-2.0
+# File-backed inputs and outputs for replay and debugging. The PNG/JPEG codecs need libpng and
+# libjpeg-turbo, so they are built only with PANONAV_WITH_IMAGE_IO; without it the same API
+# answers Unsupported.
+if(PANONAV_WITH_IMAGE_IO)
+  find_package(PNG REQUIRED)
+  find_package(JPEG REQUIRED)
+  set(panonav_replay_codecs png_codec.cpp jpeg_codec.cpp)
+else()
+  set(panonav_replay_codecs image_codecs_disabled.cpp)
+endif()
+
+panonav_add_component(replay file_bytes.cpp npy_file.cpp image_file.cpp ${panonav_replay_codecs})
+target_include_directories(panonav_replay PUBLIC ${PROJECT_SOURCE_DIR}/platform)
+
+if(PANONAV_WITH_IMAGE_IO)
+  target_link_libraries(panonav_replay PUBLIC PNG::PNG JPEG::JPEG)
+  # The objects also go into libpanonav, whose users then need the codecs too.
+  target_link_libraries(panonav PRIVATE PNG::PNG JPEG::JPEG)
+endif()
