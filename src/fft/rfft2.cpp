@@ -102,12 +102,23 @@ Scratch carve_scratch(SpanCarver& carver, int h, int w, int channels) {
   return s;
 }
 
-// A contract violation (a scratch smaller than scratch_bytes) would otherwise be a silent
-// out-of-bounds write on the per-frame path; stopping loudly is the lesser evil.
+// Contract violations (no successful init, a scratch smaller than scratch_bytes) would
+// otherwise be silent out-of-bounds accesses on the per-frame path; stopping loudly is the
+// lesser evil.
 [[noreturn]] void too_small_scratch(std::size_t have, std::size_t need) {
   std::fprintf(stderr, "panonav rfft2: scratch of %zu bytes, needs %zu (see scratch_bytes)\n", have,
                need);
   std::abort();
+}
+
+[[noreturn]] void not_initialised() {
+  std::fprintf(stderr, "panonav rfft2: forward/inverse on a plan without a successful init()\n");
+  std::abort();
+}
+
+const PlanState& checked_state(const void* state) {
+  if (state == nullptr) not_initialised();
+  return *static_cast<const PlanState*>(state);
 }
 
 Scratch checked_scratch(std::span<std::byte> scratch, const PlanState& st, int channels) {
@@ -303,7 +314,7 @@ void Rfft2Plan::forward(const float* in, std::size_t in_pixel_stride, float* out
                         std::size_t out_pixel_stride, int c_begin, int c_end,
                         std::span<std::byte> scratch) const {
   if (c_end <= c_begin) return;
-  const PlanState& st = *static_cast<const PlanState*>(state_);
+  const PlanState& st = checked_state(state_);
   const Scratch s = checked_scratch(scratch, st, c_end - c_begin);
   for (int c0 = c_begin; c0 < c_end; c0 += kLaneBudget) {
     const int cb = std::min(kLaneBudget, c_end - c0);
@@ -316,7 +327,7 @@ void Rfft2Plan::inverse(const float* in, std::size_t in_pixel_stride, float* out
                         std::size_t out_pixel_stride, int c_begin, int c_end,
                         std::span<std::byte> scratch) const {
   if (c_end <= c_begin) return;
-  const PlanState& st = *static_cast<const PlanState*>(state_);
+  const PlanState& st = checked_state(state_);
   const Scratch s = checked_scratch(scratch, st, c_end - c_begin);
   for (int c0 = c_begin; c0 < c_end; c0 += kLaneBudget) {
     const int cb = std::min(kLaneBudget, c_end - c0);

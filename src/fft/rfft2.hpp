@@ -8,7 +8,8 @@
 // Memory: the plan is a small handle onto `persistent`, which must outlive it (copies share
 // it). `persistent` must be 64-byte aligned; `scratch` may have any alignment, but 64 bytes
 // keeps the vector loads aligned. A scratch smaller than scratch_bytes(h, w, c_end - c_begin)
-// is a contract violation and aborts (instead of writing out of bounds).
+// is a contract violation and aborts (instead of writing out of bounds), as does calling
+// forward() or inverse() before a successful init().
 // Views: pixel (y, x) of a view starts at base + (y * width + x) * pixel_stride, channel c at
 // + c; rows are dense. `in` and `out` must not overlap. forward() uses `out` as its
 // intermediate, so only the channels [c_begin, c_end) of `out` are written, and nothing else.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -28,12 +29,16 @@ struct Size {
   int w;
 };
 
-// Powers of two, the radices 3 and 5, primes left to the direct-DFT radix (7, 11, 13, 17) on
+inline void PrintTo(const Size& s, std::ostream* os) {
+  *os << s.h << "x" << s.w;
+}
+
+// Powers of two, the radices 3 and 5, primes left to the direct-DFT radix (7 ... 97) on
 // both axes, composites of them (9, 25, 49), and the network's and the small models' sizes.
 inline const std::vector<Size> kTestSizes = {
-    {1, 2},     {1, 4},     {2, 2},   {3, 6},   {4, 8},   {5, 10},  {6, 12},  {7, 14},
-    {8, 16},    {9, 18},    {11, 22}, {13, 26}, {16, 32}, {24, 48}, {32, 64}, {64, 128},
-    {128, 256}, {256, 512}, {3, 2},   {12, 24}, {49, 34}, {10, 50}, {17, 4},  {2, 98}};
+    {1, 2},  {1, 4},   {2, 2},   {3, 6},   {4, 8},   {5, 10},  {6, 12},   {7, 14},    {8, 16},
+    {9, 18}, {11, 22}, {13, 26}, {16, 32}, {24, 48}, {32, 64}, {64, 128}, {128, 256}, {256, 512},
+    {3, 2},  {12, 24}, {49, 34}, {10, 50}, {17, 4},  {2, 98},  {97, 134}};
 
 // The references cost O(H W (H + W)) per channel, so the largest sizes run with 1 channel (one
 // lane) and, up to 128 x 256, 17 channels (a ragged lane block); the rest get all four counts.

@@ -128,7 +128,7 @@ TEST(Rfft2Plan, InitForwardAndInverseDoNotAllocate) {
   }
 }
 
-TEST(Rfft2Plan, ScratchAbortsWhenTooSmall) {
+TEST(Rfft2Plan, ContractViolationsAbortInsteadOfCorruptingMemory) {
   const int h = 8, w = 16;
   OwnedPlan p = make_plan(h, w);
   SliceTensor in(h, w, 4);
@@ -139,6 +139,10 @@ TEST(Rfft2Plan, ScratchAbortsWhenTooSmall) {
   EXPECT_DEATH(p.plan.forward(in.view(), in.stride, out.view(), out.stride, 0, 4,
                               scratch.span().first(need / 2)),
                "scratch of");
+  Rfft2Plan uninitialised;
+  EXPECT_DEATH(
+      uninitialised.forward(in.view(), in.stride, out.view(), out.stride, 0, 4, scratch.span()),
+      "without a successful init");
 }
 
 }  // namespace
