@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/fma_peak.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 
@@ -22,13 +24,30 @@ struct KindTotal {
   int count = 0;
 };
 
+// Peak of `threads` threads running the FMA loop at once (cores may share a clock budget).
+double measure_peak(int threads, const char** isa) {
+  std::vector<double> each(static_cast<std::size_t>(threads));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back([&each, t] {
+      const char* ignored;
+      each[static_cast<std::size_t>(t)] = measure_fp32_peak_gmacs(0.5, &ignored);
+    });
+  }
+  each[0] = measure_fp32_peak_gmacs(0.5, isa);
+  for (auto& th : pool) th.join();
+  double sum = 0;
+  for (double e : each) sum += e;
+  return sum;
+}
+
 }  // namespace
 
 int cmd_bench(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"threads", "frames", "isa"}, {"json"});
+  auto args = Args::parse(argc, argv, 2, {"threads", "frames", "isa"}, {"json", "peak"});
   if (!args) return fail(args.status());
   if (args->positional().size() != 1) {
-    return usage("panonav bench MODEL [--threads N] [--frames K] [--isa NAME] [--json]");
+    return usage("panonav bench MODEL [--threads N] [--frames K] [--isa NAME] [--peak] [--json]");
   }
   auto threads = args->get_int("threads", 1, 1, 256);
   auto frames = args->get_int("frames", 3, 1, 100000);
@@ -67,6 +86,10 @@ int cmd_bench(int argc, char** argv) {
   const double gmac = static_cast<double>(engine->macs_per_frame()) * 1e-9;
   const MemoryReport mem = engine->memory();
 
+  const char* peak_isa = "";
+  const double peak = args->flag("peak") ? measure_peak(engine->threads(), &peak_isa) : 0.0;
+  const double gmacs = gmac / (median * 1e-3);
+
   std::map<std::string, KindTotal> kinds;
   for (std::size_t i = 0; i < layer_ms.size(); ++i) {
     KindTotal& k = kinds[engine->profile()[i].kind];
@@ -99,7 +122,11 @@ int cmd_bench(int argc, char** argv) {
   std::printf("engine       %d thread(s), %s kernels\n", engine->threads(), engine->isa_name());
   std::printf("time         %.2f ms/frame median of %d (min %.2f, max %.2f)\n", median, *frames,
               sorted.front(), sorted.back());
-  std::printf("work         %.3f GMAC/frame, %.2f GMAC/s\n", gmac, gmac / (median * 1e-3));
+  std::printf("work         %.3f GMAC/frame, %.2f GMAC/s\n", gmac, gmacs);
+  if (peak > 0) {
+    std::printf("peak         %.2f GMAC/s fp32 FMA (%s, %d thread(s)): %.1f%% of peak\n", peak,
+                peak_isa, engine->threads(), 100.0 * gmacs / peak);
+  }
   std::printf("arena        %zu bytes planned, lower bound %zu (%.3fx)\n", mem.arena_bytes,
               mem.arena_lower_bound_bytes,
               static_cast<double>(mem.arena_bytes) /

@@ -47,7 +47,8 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
   const vision::LabelView labels{out.labels, out.width, out.height, W};
   PANONAV_RETURN_IF_ERROR(replay::write_png_gray(dir + "/labels.png", labels));
 
-  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage semantic, vision::RgbImage::create(out.width, out.height));
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage semantic,
+                           vision::RgbImage::create(out.width, out.height));
   PANONAV_RETURN_IF_ERROR(vision::colorize_labels(labels, semantic.mutable_view()));
   PANONAV_RETURN_IF_ERROR(replay::write_png_rgb(dir + "/semantic.png", semantic.view()));
 
@@ -56,7 +57,8 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() * 99 / 100),
                    sorted.end());
   const float max_m = std::max(0.1f, sorted[sorted.size() * 99 / 100]);
-  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage depth_rgb, vision::RgbImage::create(out.width, out.height));
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage depth_rgb,
+                           vision::RgbImage::create(out.width, out.height));
   const vision::DepthView depth{out.depth, out.width, out.height, W};
   PANONAV_RETURN_IF_ERROR(vision::colorize_depth(depth, max_m, depth_rgb.mutable_view()));
   return replay::write_png_rgb(dir + "/depth.png", depth_rgb.view());
@@ -129,7 +131,8 @@ int cmd_infer(int argc, char** argv) {
     if (*it == 0) break;
     const auto c = static_cast<std::size_t>(it - hist.begin());
     const std::string name = c < cfg.class_names.size() ? cfg.class_names[c] : std::to_string(c);
-    std::printf(" %s %.1f%%", name.c_str(), 100.0 * static_cast<double>(*it) / static_cast<double>(n));
+    std::printf(" %s %.1f%%", name.c_str(),
+                100.0 * static_cast<double>(*it) / static_cast<double>(n));
     *it = 0;
   }
   std::printf(" -> %s\n", dir.c_str());
