@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 panonav_add_test(fft_test
   rfft2_forward_test.cpp rfft2_inverse_test.cpp rfft2_plan_test.cpp rfft2_golden_test.cpp
-  npy_test.cpp alloc_counter.cpp
+  npy_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
   LINK panonav_fft panonav_base)
 
 # Not a test: prints forward + inverse times for the network's sizes.

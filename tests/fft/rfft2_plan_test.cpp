@@ -4,7 +4,7 @@
 #include <cstring>
 #include <string>
 
-#include "alloc_counter.hpp"
+#include "common/alloc_counter.hpp"
 #include "rfft2_harness.hpp"
 
 namespace panonav::fft::testing {
@@ -111,19 +111,19 @@ TEST(Rfft2Plan, InitForwardAndInverseDoNotAllocate) {
   std::size_t allocations = 0;
   bool ok = false;
   {
-    CountAllocations counter;
+    const std::uint64_t before = panonav::testing::allocation_count();
     ok = plan.init(h, w, storage.span()).is_ok();
     plan.forward(in.view(), in.stride, spec.view(), spec.stride, 0, channels, scratch.span());
     plan.inverse(spec.view(), spec.stride, back.view(), back.stride, 0, channels, scratch.span());
-    allocations = counter.count();
+    allocations = panonav::testing::allocation_count() - before;
   }
   ASSERT_TRUE(ok);
   EXPECT_EQ(allocations, 0u);
   // The counter itself works. A direct call, because compilers may elide new-expressions.
   {
-    CountAllocations counter;
+    const std::uint64_t before = panonav::testing::allocation_count();
     void* p = ::operator new(16);
-    EXPECT_EQ(counter.count(), 1u);
+    EXPECT_GE(panonav::testing::allocation_count() - before, 1u);
     ::operator delete(p);
   }
 }

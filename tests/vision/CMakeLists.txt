@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-panonav_add_test(vision_test image_test.cpp resize_test.cpp colormap_test.cpp allocation_counter.cpp
+panonav_add_test(vision_test image_test.cpp resize_test.cpp colormap_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
                  LINK panonav_vision panonav_base)
 
 # The file-format tests and the golden comparisons (which read .npy fixtures) need

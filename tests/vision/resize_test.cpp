@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "allocation_counter.hpp"
+#include "common/alloc_counter.hpp"
 #include "vision/resize_taps.hpp"
 
 namespace panonav::vision {
@@ -179,9 +179,9 @@ TEST(Resize, RunAllocatesNothing) {
     ResizePlan plan = make_plan(1024, 512, 512, 256, f);
     const std::vector<std::uint8_t> src = pattern(1024, 512, 1024 * 3, 5);
     std::vector<float> dst(512 * 256 * 3);
-    const long before = panonav::testing::allocation_count();
+    const auto before = panonav::testing::allocation_count();
     const Status s = plan.run({src.data(), 1024, 512, 3072}, {dst.data(), 512, 256, 1536});
-    const long after = panonav::testing::allocation_count();
+    const auto after = panonav::testing::allocation_count();
     ASSERT_TRUE(s.is_ok());
     EXPECT_EQ(after, before) << resize_filter_name(f);
   }
