@@ -64,6 +64,10 @@ class Model {
   static Result<Model> load(const std::string& path);
   // The same checks on bytes the caller keeps alive (tests, fuzzing, embedded flash images).
   static Result<Model> from_bytes(std::span<const std::byte> bytes, std::string source_name);
+  // Error codes of both: NotFound (no such file, no configuration in the metadata, a missing
+  // tensor), IoError (the file cannot be read), DataLoss (truncated or inconsistent file),
+  // Unsupported (a dtype other than F32, an unknown dtype, config version or precision),
+  // InvalidArgument (a configuration rule broken, an unexpected tensor, a wrong shape).
 
   Model(Model&&) noexcept;
   Model& operator=(Model&&) noexcept;
@@ -72,19 +76,25 @@ class Model {
   const FredsnetConfig& config() const;
   // nullptr if absent.
   const TensorInfo* find(std::string_view name) const;
+  // In the order of expected_tensors(config()), whatever the order in the file.
   std::span<const TensorInfo> tensors() const;
   const std::string& source_name() const;
 
   struct Impl;
 
  private:
+  // A moved-from Model may only be assigned to or destroyed.
   explicit Model(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
 // Parses the JSON configuration stored under the "panonav" metadata key; checks every value.
+// Every key is required and unknown keys are refused. Beyond MODEL_FORMAT.md's rules, widths
+// are capped at 65536 and input_h/input_w at 16384 so that no shape arithmetic can overflow.
 Result<FredsnetConfig> parse_fredsnet_config(std::string_view json);
-// The exact set of tensors (published names, PyTorch NCHW/OIHW shapes) the forward pass uses.
+// The exact set of tensors (published names, PyTorch NCHW/OIHW shapes) the forward pass uses,
+// in forward order: backbone, encoder, decoder, semantic head, depth head. `config` is
+// assumed valid (as parse_fredsnet_config returns it).
 std::vector<TensorSpec> expected_tensors(const FredsnetConfig& config);
 
 }  // namespace panonav

@@ -7,7 +7,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 namespace panonav {
@@ -43,6 +45,11 @@ Result<FileMapping> FileMapping::open(const std::string& path) {
   if (!S_ISREG(st.st_mode)) return io_error(path + ": not a regular file");
   if (st.st_size == 0) return FileMapping();
 
+  // A 32-bit target cannot map a file past 4 GiB; refuse rather than map a truncated view.
+  if (static_cast<std::uintmax_t>(st.st_size) > std::numeric_limits<std::size_t>::max()) {
+    return unsupported(path + ": " + std::to_string(st.st_size) +
+                       " bytes is more than this platform can map");
+  }
   const auto size = static_cast<std::size_t>(st.st_size);
   void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
   if (p == MAP_FAILED) return os_error(path, "cannot mmap", errno);

@@ -14,8 +14,9 @@ namespace panonav {
 class FileMapping {
  public:
   // Maps `path` read-only. An empty file gives an empty mapping (mmap cannot map 0 bytes).
-  // Errors: NotFound if the path does not exist, IoError for any other refusal (including
-  // a path that is not a regular file), each naming the path and the system's reason.
+  // Errors: NotFound if the path does not exist, Unsupported for a file larger than the
+  // address space, IoError for any other refusal (including a path that is not a regular
+  // file), each naming the path and the system's reason.
   static Result<FileMapping> open(const std::string& path);
 
   FileMapping() = default;

@@ -77,11 +77,13 @@ class ConfigReader {
     return s;
   }
 
-  static Status array_of(const std::string& key, const json::Value& v, std::size_t n) {
+  // `why` says where the expected length comes from, when it is not fixed by the format.
+  static Status array_of(const std::string& key, const json::Value& v, std::size_t n,
+                         const std::string& why = "") {
     if (!v.is_array()) return bad(key, "an array of " + std::to_string(n), v);
     if (v.items().size() != n) {
       return invalid_argument("config key '" + key + "': expected " + std::to_string(n) +
-                              " entries, found " + std::to_string(v.items().size()));
+                              " entries" + why + ", found " + std::to_string(v.items().size()));
     }
     return Status::ok();
   }
@@ -188,8 +190,8 @@ Result<FredsnetConfig> parse_fredsnet_config(std::string_view text) {
   PANONAV_ASSIGN_OR_RETURN(c.std, r.floats3("std", true));
 
   const json::Value& names = r.at("class_names");
-  PANONAV_RETURN_IF_ERROR(
-      ConfigReader::array_of("class_names", names, static_cast<std::size_t>(c.num_classes)));
+  PANONAV_RETURN_IF_ERROR(ConfigReader::array_of(
+      "class_names", names, static_cast<std::size_t>(c.num_classes), " (num_classes)"));
   for (std::size_t i = 0; i < names.items().size(); ++i) {
     PANONAV_ASSIGN_OR_RETURN(
         std::string name,

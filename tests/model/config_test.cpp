@@ -117,7 +117,7 @@ const Violation kViolations[] = {
     {"head_width", "1e2", kInvalid, "'head_width'"},
     {"num_classes", "0", kInvalid, "'num_classes'"},
     {"num_classes", "256", kInvalid, "'num_classes'"},
-    {"num_classes", "13", kInvalid, "'class_names'"},  // 14 names for 13 classes
+    {"num_classes", "13", kInvalid, "'class_names': expected 13 entries (num_classes), found 14"},
     {"class_names", "[\"a\", \"b\"]", kInvalid, "'class_names'"},
     {"class_names",
      "[\"a\", \"b\", \"c\", \"d\", \"e\", \"f\", \"g\", \"h\", \"i\", \"j\", "
