@@ -1,0 +1,74 @@
+# SPDX-License-Identifier: Apache-2.0
+# libFuzzer targets (PANONAV_BUILD_FUZZERS=ON, clang only). The code under test is compiled
+# again here with coverage instrumentation and sanitizers: fuzzing uninstrumented objects
+# would give libFuzzer no feedback from the parser it is meant to explore.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PANONAV_BUILD_FUZZERS needs clang and libFuzzer: configure with "
+                      "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+# The root enables testing only with PANONAV_BUILD_TESTS; this makes
+# `ctest --test-dir <build>/tests/fuzz` work either way.
+enable_testing()
+
+set(PANONAV_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+
+# fuzz_<component>: the sources of panonav_<component>, instrumented for fuzzing.
+function(panonav_fuzz_objects component)
+  get_target_property(srcs panonav_${component} SOURCES)
+  get_target_property(dir panonav_${component} SOURCE_DIR)
+  set(paths)
+  foreach(src IN LISTS srcs)
+    if(IS_ABSOLUTE "${src}")
+      list(APPEND paths "${src}")
+    else()
+      list(APPEND paths "${dir}/${src}")
+    endif()
+  endforeach()
+  add_library(fuzz_${component} OBJECT ${paths})
+  target_include_directories(fuzz_${component}
+    PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(fuzz_${component} PRIVATE -fsanitize=fuzzer-no-link
+                         ${PANONAV_FUZZ_SANITIZERS})
+  target_link_libraries(fuzz_${component} PRIVATE panonav_warnings)
+endfunction()
+
+panonav_fuzz_objects(base)
+panonav_fuzz_objects(model)
+
+set(PANONAV_FUZZ_RUNS 20000 CACHE STRING "libFuzzer -runs for each fuzz test")
+set(PANONAV_FUZZ_SECONDS 60 CACHE STRING "libFuzzer -max_total_time for each fuzz test")
+
+# panonav_add_fuzzer(NAME SOURCE CORPUS): the target, and a CTest test (label "fuzz") that
+# runs it for a bounded time from the committed seeds. New inputs go to a scratch corpus in
+# the build tree, never into the source tree; crashes are written next to it.
+function(panonav_add_fuzzer name source corpus)
+  add_executable(${name} ${source} $<TARGET_OBJECTS:fuzz_model> $<TARGET_OBJECTS:fuzz_base>)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include
+                             ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${PANONAV_FUZZ_SANITIZERS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer ${PANONAV_FUZZ_SANITIZERS})
+  target_link_libraries(${name} PRIVATE panonav_warnings Threads::Threads)
+
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/${name}.corpus)
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME ${name}
+    COMMAND ${name} -runs=${PANONAV_FUZZ_RUNS} -max_total_time=${PANONAV_FUZZ_SECONDS}
+            -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+            -dict=${CMAKE_CURRENT_SOURCE_DIR}/safetensors.dict
+            -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${name}-
+            ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # libFuzzer stops itself after max_total_time; the CTest limit only catches a hang.
+  math(EXPR limit "${PANONAV_FUZZ_SECONDS} * 2 + 60")
+  set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT ${limit})
+endfunction()
+
+panonav_add_fuzzer(fuzz_safetensors fuzz_safetensors.cpp safetensors)
+panonav_add_fuzzer(fuzz_json fuzz_json.cpp json)
+
+# Regenerates the committed seeds: `make_seed_corpus tests/fuzz/corpus`.
+add_executable(make_seed_corpus make_seed_corpus.cpp)
+target_include_directories(make_seed_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(make_seed_corpus PRIVATE panonav_model panonav_base panonav_warnings)
