@@ -8,7 +8,9 @@
 // second (process CPU time; idle workers block, they do not spin), which time slices taken by
 // other processes do not dilute, against a peak measured the same way.
 //
-// Usage: f32_conv2d_bench [--isa=NAME] [--filter=SUBSTRING] [--threads=N] [--min-time=SECONDS]
+// Usage: f32_conv2d_bench [--isa=NAME] [--ukernel=NAME] [--filter=SUBSTRING] [--threads=N]
+//                         [--min-time=SECONDS] [--shape=H,W,CIN,COUT,K,STRIDE,zero|circ]
+// --shape times that one layer instead of the list; --ukernel forces a micro-kernel.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -144,24 +146,34 @@ __attribute__((target("avx2,fma"))) double peak_avx2(double seconds) {
 }
 #endif
 
+// The best of several short runs: a time slice lost to another process, or a clock that has
+// not ramped up yet, only ever lowers a run.
 double measured_peak() {
+  double best = 0.0;
+  for (int r = 0; r < 8; ++r) {
 #if defined(__x86_64__)
-  if (isa_usable(Isa::kAvx512)) return peak_avx512(0.3);
-  if (isa_usable(Isa::kAvx2)) return peak_avx2(0.3);
+    if (isa_usable(Isa::kAvx512)) {
+      best = std::max(best, peak_avx512(0.05));
+    } else if (isa_usable(Isa::kAvx2)) {
+      best = std::max(best, peak_avx2(0.05));
+    }
 #endif
-  return 0.0;
+  }
+  return best;
 }
 
 struct Options {
   std::string isa;
+  std::string ukernel;
+  std::vector<Layer> custom;
   std::string filter;
   int max_threads = 2;
   double min_time = 0.3;
 };
 
-void fill(std::vector<float>& v, std::mt19937& rng) {
+void fill(float* v, std::size_t n, std::mt19937& rng) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  for (float& x : v) x = u(rng);
+  for (std::size_t i = 0; i < n; ++i) v[i] = u(rng);
 }
 
 int run(const Options& opt) {
@@ -177,21 +189,26 @@ int run(const Options& opt) {
   std::printf("%-36s %-7s %-34s %3s %9s %9s %8s %7s %10s %6s\n", "layer", "isa", "ukernel", "thr",
               "ms(med)", "ms(min)", "GMAC/s", "%stated", "GMAC/cpu-s", "%peak");
   std::mt19937 rng(1);
-  for (const Layer& layer : layers()) {
+  for (const Layer& layer : opt.custom.empty() ? layers() : opt.custom) {
     if (!opt.filter.empty() && std::string(layer.name).find(opt.filter) == std::string::npos) {
       continue;
     }
     const Conv2dShape& s = layer.shape;
-    std::vector<float> in(static_cast<std::size_t>(s.in_h) * s.in_w * s.cin);
+    // Activations 64-byte aligned, as the engine's arena places them.
+    const std::size_t in_n = static_cast<std::size_t>(s.in_h) * s.in_w * s.cin;
+    const std::size_t out_n = static_cast<std::size_t>(s.out_h) * s.out_w * s.cout;
+    AlignedBuffer in_buf(in_n * sizeof(float)), out_buf(out_n * sizeof(float));
+    AlignedBuffer res_buf(out_n * sizeof(float));
+    float* in = reinterpret_cast<float*>(in_buf.data());
+    float* out = reinterpret_cast<float*>(out_buf.data());
+    float* residual = reinterpret_cast<float*>(res_buf.data());
     std::vector<float> weights(static_cast<std::size_t>(s.cout) * s.kh * s.kw * s.cin);
     std::vector<float> bias(s.cout), slopes(s.cout);
-    std::vector<float> out(static_cast<std::size_t>(s.out_h) * s.out_w * s.cout);
-    std::vector<float> residual(out.size());
-    fill(in, rng);
-    fill(weights, rng);
-    fill(bias, rng);
-    fill(slopes, rng);
-    fill(residual, rng);
+    fill(in, in_n, rng);
+    fill(residual, out_n, rng);
+    fill(weights.data(), weights.size(), rng);
+    fill(bias.data(), bias.size(), rng);
+    fill(slopes.data(), slopes.size(), rng);
     Conv2dParams params;
     params.shape = s;
     params.weights = weights.data();
@@ -200,11 +217,11 @@ int run(const Options& opt) {
     params.prelu_slopes = slopes.data();
     params.residual_mode = layer.residual_mode;
     Conv2dArgs args;
-    args.in = in.data();
+    args.in = in;
     args.in_pixel_stride = s.cin;
-    args.out = out.data();
+    args.out = out;
     args.out_pixel_stride = s.cout;
-    args.residual = residual.data();
+    args.residual = residual;
     args.residual_pixel_stride = s.cout;
     args.residual_scale = 0.5f;
     const double macs = macs_of(s);
@@ -212,6 +229,13 @@ int run(const Options& opt) {
     for (Isa isa : usable_isas()) {
       if (!opt.isa.empty() && opt.isa != isa_name(isa)) continue;
       const F32Conv2dUkernel* k = f32_conv2d_choose(s, isa);
+      if (!opt.ukernel.empty()) {
+        k = nullptr;
+        for (const F32Conv2dUkernel& u : f32_conv2d_ukernels()) {
+          if (u.isa == isa && opt.ukernel == u.name) k = &u;
+        }
+        if (k == nullptr) continue;
+      }
       AlignedBuffer packed_buf(f32_conv2d_packed_bytes(s, *k));
       PackedConv2d packed;
       Status st = f32_conv2d_pack(params, *k, packed_buf.span(), &packed);
@@ -275,12 +299,29 @@ int main(int argc, char** argv) {
       opt.filter = a.substr(9);
     } else if (a.rfind("--threads=", 0) == 0) {
       opt.max_threads = std::max(1, std::atoi(a.substr(10).c_str()));
+    } else if (a.rfind("--ukernel=", 0) == 0) {
+      opt.ukernel = a.substr(10);
+    } else if (a.rfind("--shape=", 0) == 0) {
+      int v[6] = {};
+      char pad[8] = {};
+      if (std::sscanf(a.c_str() + 8, "%d,%d,%d,%d,%d,%d,%7s", &v[0], &v[1], &v[2], &v[3], &v[4],
+                      &v[5], pad) != 7) {
+        std::fprintf(stderr, "--shape=H,W,CIN,COUT,K,STRIDE,zero|circ\n");
+        return 2;
+      }
+      static std::string name;
+      name = a.substr(8);
+      opt.custom.push_back(
+          {name.c_str(), panonav::kernels::shape(v[0], v[1], v[2], v[3], v[4], v[5],
+                                                 std::strcmp(pad, "circ") == 0
+                                                     ? panonav::kernels::Padding::kCircular
+                                                     : panonav::kernels::Padding::kZero)});
     } else if (a.rfind("--min-time=", 0) == 0) {
       opt.min_time = std::atof(a.substr(11).c_str());
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--isa=scalar|avx2|avx512|neon] [--filter=TEXT] [--threads=N] "
-                   "[--min-time=SECONDS]\n",
+                   "usage: %s [--isa=scalar|avx2|avx512|neon] [--ukernel=NAME] [--filter=TEXT] "
+                   "[--threads=N] [--min-time=SECONDS] [--shape=H,W,CIN,COUT,K,STRIDE,zero|circ]\n",
                    argv[0]);
       return 2;
     }

@@ -16,23 +16,27 @@ namespace panonav::kernels {
 namespace {
 
 constexpr F32Conv2dUkernel kUkernels[] = {
-#define PANONAV_F32_CONV2D_UKERNEL(isa, mr, nr, vw, fn) {#fn, isa, mr, nr, vw, &fn},
+#define PANONAV_F32_CONV2D_UKERNEL(isa, kind, mr, nr, vw, fn) \
+  {#fn, isa, F32Conv2dUkernelKind::kind, mr, nr, vw, &fn},
 #include "kernels/f32_conv2d_ukernels.inc"
 #undef PANONAV_F32_CONV2D_UKERNEL
 };
 
 constexpr bool ukernels_fit() {
   for (const F32Conv2dUkernel& k : kUkernels) {
-    if (k.mr < 1 || k.mr > kF32Conv2dMaxMr || k.vw < 1 || k.nr % k.vw != 0) return false;
+    if (k.mr < 1 || k.mr > kF32Conv2dMaxMr || k.vw < 1) return false;
+    if (k.kind == F32Conv2dUkernelKind::kChannels && k.nr % k.vw != 0) return false;
   }
   return true;
 }
-static_assert(ukernels_fit(), "every micro-kernel needs 1 <= mr <= kF32Conv2dMaxMr, vw | nr");
+static_assert(ukernels_fit(), "micro-kernels need 1 <= mr <= kF32Conv2dMaxMr (and vw | nr)");
 
 // A block's weights for one reduction chunk should stay in L2 while every tile of a task
 // streams through them; a group of blocks sharing each input tile fits in L2 together.
 constexpr std::size_t kChunkPanelBytes = 128 * 1024;
 constexpr std::size_t kGroupBytes = 512 * 1024;
+// Weight panels up to this size stay in L1 while a task sweeps its tiles.
+constexpr double kL1PanelBytes = 32 * 1024;
 // Tasks below this many multiply-accumulates cost more in hand-off than they balance.
 constexpr double kMinTaskMacs = 1 << 19;
 constexpr int kTasksPerThread = 8;
@@ -45,13 +49,30 @@ std::size_t align64(std::size_t n) {
   return (n + 63) / 64 * 64;
 }
 
-// Relative cycles per reduction step of an m x nv register tile: the largest of FMA
-// throughput (2 per cycle), load throughput (m broadcasts + nv weight rows, about 2 per
-// cycle) and FMA latency (4 cycles per dependent accumulator), plus loop overhead.
-double tile_step_cost(int m, int nv) {
-  const double fma = m * nv / 2.0;
-  const double loads = (m + nv) / 2.0;
+// Relative cycles per reduction step of an m x n register tile (n vectors, or n dot
+// products): the largest of FMA throughput (2 per cycle), load throughput and FMA latency
+// (4 cycles per dependent accumulator), plus loop overhead. The m input loads hit L1 (a tile's
+// input is small and reused); the n weight vectors cost 1/2 cycle each from L1, but about 2
+// from L2, which is where they come from when the block's weight panel outgrows L1.
+double tile_step_cost(int m, int n, bool weights_in_l1) {
+  const double fma = m * n / 2.0;
+  const double loads = weights_in_l1 ? (m + n) / 2.0 : m / 2.0 + 2.0 * n;
   return std::max({fma, loads, 4.0}) + 1.0;
+}
+
+// Relative cycles of one tile of m pixels in block b: its reduction steps, the indirection
+// table and, for kDot, the lane reductions and scalar epilogue.
+double tile_cost(const Conv2dShape& s, const F32Conv2dUkernel& k, int m, int b, int kc) {
+  const double taps = static_cast<double>(s.kh) * s.kw;
+  const double table = 2.0 * m * taps;
+  const int width = f32_conv2d_block_width(s, k, b);
+  if (k.kind == F32Conv2dUkernelKind::kDot) {
+    const int vectors = (s.cin + k.vw - 1) / k.vw;
+    const bool in_l1 = taps * vectors * k.vw * width * sizeof(float) <= kL1PanelBytes;
+    return taps * vectors * tile_step_cost(m, width, in_l1) + 8.0 * m * width + table;
+  }
+  const bool in_l1 = taps * kc * width * sizeof(float) <= kL1PanelBytes;
+  return taps * s.cin * tile_step_cost(m, width / k.vw, in_l1) + table;
 }
 
 double ukernel_cost(const Conv2dShape& s, const F32Conv2dUkernel& k) {
@@ -59,11 +80,11 @@ double ukernel_cost(const Conv2dShape& s, const F32Conv2dUkernel& k) {
   const long long full = pixels / k.mr;
   const int rem = static_cast<int>(pixels % k.mr);
   const int blocks = (s.cout + k.nr - 1) / k.nr;
+  const int kc = f32_conv2d_layout(s, k).kc;
   double cost = 0.0;
   for (int b = 0; b < blocks; ++b) {
-    const int nv = f32_conv2d_block_width(s, k, b) / k.vw;
-    cost += static_cast<double>(full) * tile_step_cost(k.mr, nv);
-    if (rem > 0) cost += tile_step_cost(rem, nv);
+    cost += static_cast<double>(full) * tile_cost(s, k, k.mr, b, kc);
+    if (rem > 0) cost += tile_cost(s, k, rem, b, kc);
   }
   return cost;
 }
@@ -148,9 +169,12 @@ const F32Conv2dUkernel* f32_conv2d_choose(const Conv2dShape& shape, Isa isa) {
 F32Conv2dLayout f32_conv2d_layout(const Conv2dShape& s, const F32Conv2dUkernel& k) {
   F32Conv2dLayout l;
   l.taps = s.kh * s.kw;
+  const bool dot = k.kind == F32Conv2dUkernelKind::kDot;
+  // kDot keeps whole dot products in registers, so its reduction is never split.
+  const int cin_padded = dot ? (s.cin + k.vw - 1) / k.vw * k.vw : s.cin;
   const std::size_t step_bytes = static_cast<std::size_t>(l.taps) * k.nr * sizeof(float);
   const int kc_max = static_cast<int>(std::max<std::size_t>(1, kChunkPanelBytes / step_bytes));
-  if (s.cin <= kc_max) {
+  if (dot || s.cin <= kc_max) {
     l.kc = s.cin;
   } else {
     // Equal chunks, rounded to 4 channels so chunk starts stay 16-byte aligned in the input.
@@ -161,12 +185,12 @@ F32Conv2dLayout f32_conv2d_layout(const Conv2dShape& s, const F32Conv2dUkernel& 
   l.blocks = (s.cout + k.nr - 1) / k.nr;
   const long long pixels = static_cast<long long>(s.out_h) * s.out_w;
   l.tiles = static_cast<int>((pixels + k.mr - 1) / k.mr);
-  const std::size_t panel = step_bytes * static_cast<std::size_t>(l.kc);
+  const std::size_t panel = step_bytes * static_cast<std::size_t>(dot ? cin_padded : l.kc);
   l.group_blocks = static_cast<int>(std::clamp<std::size_t>(kGroupBytes / panel, 1, l.blocks));
-  l.block_floats = static_cast<std::size_t>(l.taps) * s.cin * k.nr;
+  l.block_floats = static_cast<std::size_t>(l.taps) * cin_padded * k.nr;
   const std::size_t last_width = f32_conv2d_block_width(s, k, l.blocks - 1);
   const std::size_t weight_floats =
-      l.block_floats * (l.blocks - 1) + static_cast<std::size_t>(l.taps) * s.cin * last_width;
+      l.block_floats * (l.blocks - 1) + static_cast<std::size_t>(l.taps) * cin_padded * last_width;
   const std::size_t channel_floats = static_cast<std::size_t>(l.blocks) * k.nr;
   l.weights_offset = 0;
   l.bias_offset = align64(weight_floats * sizeof(float));

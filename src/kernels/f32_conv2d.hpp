@@ -36,10 +36,22 @@ namespace panonav::kernels {
 struct F32Conv2dMicroArgs;  // f32_conv2d_ukernel.hpp
 using F32Conv2dUkernelFn = void (*)(const F32Conv2dMicroArgs&);
 
+// How a micro-kernel spreads its register tile over vector lanes.
+enum class F32Conv2dUkernelKind : std::uint8_t {
+  // Lanes hold output channels: one input value is broadcast against a row of nr weights.
+  // The fast path for every layer with 16 or more output channels.
+  kChannels,
+  // Lanes hold input channels: per output channel a dot product, reduced across lanes once per
+  // tile. For layers with very few output channels (a depth head's 1), where kChannels would
+  // leave most lanes idle.
+  kDot,
+};
+
 // One register-tile micro-kernel: mr output pixels x nr output channels, vectors of vw floats.
 struct F32Conv2dUkernel {
   const char* name;  // e.g. "f32_conv2d_ukernel_6x64__avx512f"
   Isa isa;
+  F32Conv2dUkernelKind kind;
   int mr;
   int nr;
   int vw;
@@ -65,10 +77,12 @@ struct PackedConv2d {
   int blocks = 0;        // ceil(cout / nr)
   int tiles = 0;         // ceil(out_h * out_w / mr); tiles run along flattened output pixels
   int group_blocks = 0;  // blocks a task sweeps together (their chunk panels fit in L2)
-  const float* weights = nullptr;  // [block][chunk][tap][ci][nr of the block, vw-padded]
-  const float* bias = nullptr;     // [blocks * nr], zero-padded
-  const float* slopes = nullptr;   // [blocks * nr] when activation == kPrelu
-  const float* zeros = nullptr;    // [cin] zeros: the input of every zero-padding tap
+  // kChannels: [block][chunk][tap][ci][block's nr, padded to vw];
+  // kDot: [block][tap][ci / vw][block's nr][vw], ci padded to vw (one chunk).
+  const float* weights = nullptr;
+  const float* bias = nullptr;    // [blocks * nr], zero-padded
+  const float* slopes = nullptr;  // [blocks * nr] when activation == kPrelu
+  const float* zeros = nullptr;   // [cin] zeros: the input of every zero-padding tap
 };
 
 // Rejects shapes the packed path cannot run (non-positive sizes, out_h/out_w inconsistent with

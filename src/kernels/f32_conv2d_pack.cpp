@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// Rearranges OHWI weights once into the order the micro-kernels read them: per block of nr
-// output channels, per reduction chunk, per tap, per input channel, one vector-padded row of
-// output channels. A tile then reads its weights as one forward stream.
+// Rearranges OHWI weights once into the order the micro-kernels read them, so that a tile
+// reads its weights as one forward stream. kChannels: per block of nr output channels, per
+// reduction chunk, per tap, per input channel, one vector-padded row of output channels.
+// kDot: per block, per tap, per vector of input channels, one vector per output channel.
 #include <cstdint>
 #include <string>
 
@@ -19,7 +20,9 @@ Status f32_conv2d_pack(const Conv2dParams& params, const F32Conv2dUkernel& ukern
   if (params.activation == Activation::kPrelu && params.prelu_slopes == nullptr) {
     return invalid_argument("conv2d pack: PReLU needs prelu_slopes [cout]");
   }
-  if (ukernel.fn == nullptr || ukernel.mr < 1 || ukernel.vw < 1 || ukernel.nr % ukernel.vw != 0) {
+  const bool dot = ukernel.kind == F32Conv2dUkernelKind::kDot;
+  if (ukernel.fn == nullptr || ukernel.mr < 1 || ukernel.mr > kF32Conv2dMaxMr || ukernel.vw < 1 ||
+      ukernel.nr < 1 || (!dot && ukernel.nr % ukernel.vw != 0)) {
     return invalid_argument("conv2d pack: malformed micro-kernel descriptor");
   }
   if (!isa_usable(ukernel.isa)) {
@@ -43,7 +46,29 @@ Status f32_conv2d_pack(const Conv2dParams& params, const F32Conv2dUkernel& ukern
   const int nr = ukernel.nr;
   const std::size_t taps = static_cast<std::size_t>(l.taps);
 
-  for (int b = 0; b < l.blocks; ++b) {
+  auto weight = [&](std::size_t co, std::size_t t, int ci) {
+    return params.weights[(co * taps + t) * s.cin + ci];
+  };
+  for (int b = 0; dot && b < l.blocks; ++b) {
+    // [tap][ci / vw][nc][vw]: one vector of input channels per output channel.
+    const int nc = f32_conv2d_block_channels(s, nr, b);
+    const int vw = ukernel.vw;
+    const int vectors = (s.cin + vw - 1) / vw;
+    float* wb = w + l.block_floats * static_cast<std::size_t>(b);
+    for (std::size_t t = 0; t < taps; ++t) {
+      for (int v = 0; v < vectors; ++v) {
+        for (int j = 0; j < nc; ++j) {
+          float* row = wb + ((t * vectors + v) * nc + j) * vw;
+          const std::size_t co = static_cast<std::size_t>(b) * nr + j;
+          for (int lane = 0; lane < vw; ++lane) {
+            const int ci = v * vw + lane;
+            row[lane] = ci < s.cin ? weight(co, t, ci) : 0.0f;
+          }
+        }
+      }
+    }
+  }
+  for (int b = 0; !dot && b < l.blocks; ++b) {
     const int nc = f32_conv2d_block_channels(s, nr, b);
     const int width = f32_conv2d_block_width(s, ukernel, b);
     float* wb = w + l.block_floats * static_cast<std::size_t>(b);
@@ -55,7 +80,7 @@ Status f32_conv2d_pack(const Conv2dParams& params, const F32Conv2dUkernel& ukern
           float* row = wc + (t * kcc + ci) * width;
           for (int j = 0; j < width; ++j) {
             const std::size_t co = static_cast<std::size_t>(b) * nr + j;
-            row[j] = j < nc ? params.weights[(co * taps + t) * s.cin + c0 + ci] : 0.0f;
+            row[j] = j < nc ? weight(co, t, c0 + ci) : 0.0f;
           }
         }
       }

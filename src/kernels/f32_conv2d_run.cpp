@@ -23,27 +23,46 @@ inline int source_index(int i, int n, Padding padding) {
   return r < 0 ? r + n : r;
 }
 
-// Fills a[t * m + i] for the taps that touch the input for at least one of the m pixels from
-// p0 on, and tap[t] with their indices. Taps that fall wholly in zero padding for every pixel
-// are left out, since they would only add zero products. Returns the number of taps kept.
+// Fills the tile's indirection table for the m pixels from p0 and the chunk from c0, and
+// tap[t] with the indices of the taps kept: those touching the input for at least one pixel
+// (taps wholly in zero padding would only add zero products). Returns the number kept; sets
+// *step to the pixel step of a uniform table (one pointer per tap) or to 0 for a general one
+// (m pointers per tap). Both give the same pointers, hence the same bits.
 std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t in_stride,
                              const float* zeros, std::size_t p0, std::size_t m, std::size_t c0,
-                             const float** a, std::uint32_t* tap) {
+                             const float** a, std::uint32_t* tap, std::size_t* step) {
+  const int oy = static_cast<int>(p0 / static_cast<std::size_t>(s.out_w));
+  const int ox = static_cast<int>(p0 % static_cast<std::size_t>(s.out_w));
+  const std::size_t row_floats = static_cast<std::size_t>(s.in_w) * in_stride;
+  std::size_t n = 0;
+
+  const int ix_first = ox * s.stride - s.pad;
+  const int ix_last = (ox + static_cast<int>(m) - 1) * s.stride - s.pad + s.kw - 1;
+  if (ox + static_cast<int>(m) <= s.out_w && ix_first >= 0 && ix_last < s.in_w) {
+    for (int ky = 0; ky < s.kh; ++ky) {
+      const int iy = source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
+      if (iy < 0) continue;
+      const float* row = in + static_cast<std::size_t>(iy) * row_floats + c0;
+      for (int kx = 0; kx < s.kw; ++kx) {
+        a[n] = row + static_cast<std::size_t>(ix_first + kx) * in_stride;
+        tap[n++] = static_cast<std::uint32_t>(ky * s.kw + kx);
+      }
+    }
+    *step = static_cast<std::size_t>(s.stride) * in_stride;
+    return n;
+  }
+
   int iy0[kF32Conv2dMaxMr];
   int ix0[kF32Conv2dMaxMr];
-  int oy = static_cast<int>(p0 / static_cast<std::size_t>(s.out_w));
-  int ox = static_cast<int>(p0 % static_cast<std::size_t>(s.out_w));
-  for (std::size_t i = 0; i < m; ++i) {
-    iy0[i] = oy * s.stride - s.pad;
-    ix0[i] = ox * s.stride - s.pad;
-    if (++ox == s.out_w) {
-      ox = 0;
-      ++oy;
+  for (std::size_t i = 0, y = oy, x = ox; i < m; ++i) {
+    iy0[i] = static_cast<int>(y) * s.stride - s.pad;
+    ix0[i] = static_cast<int>(x) * s.stride - s.pad;
+    if (++x == static_cast<std::size_t>(s.out_w)) {
+      x = 0;
+      ++y;
     }
   }
   const float* zero = zeros + c0;
-  const std::size_t row_floats = static_cast<std::size_t>(s.in_w) * in_stride;
-  std::size_t n = 0;
   for (int ky = 0; ky < s.kh; ++ky) {
     const float* row[kF32Conv2dMaxMr];
     for (std::size_t i = 0; i < m; ++i) {
@@ -65,6 +84,7 @@ std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t 
       if (any) tap[n++] = static_cast<std::uint32_t>(ky * s.kw + kx);
     }
   }
+  *step = 0;
   return n;
 }
 
@@ -91,7 +111,10 @@ void f32_conv2d_run(const PackedConv2d& packed, const Conv2dArgs& args, const F3
   const auto** a = static_cast<const float**>(scratch);
   auto* tap = reinterpret_cast<std::uint32_t*>(a + taps * k.mr);
   const std::size_t pixels = static_cast<std::size_t>(s.out_h) * s.out_w;
-  const std::size_t block_floats = taps * s.cin * k.nr;
+  const bool dot = k.kind == F32Conv2dUkernelKind::kDot;
+  const std::size_t cin_padded =
+      dot ? (static_cast<std::size_t>(s.cin) + k.vw - 1) / k.vw * k.vw : s.cin;
+  const std::size_t block_floats = taps * cin_padded * k.nr;
 
   F32Conv2dMicroArgs p;
   p.a = a;
@@ -119,13 +142,13 @@ void f32_conv2d_run(const PackedConv2d& packed, const Conv2dArgs& args, const F3
                                   ? pixels - p0
                                   : static_cast<std::size_t>(k.mr);
         p.m = m;
-        p.n_taps =
-            build_tile_table(s, args.in, args.in_pixel_stride, packed.zeros, p0, m, c0, a, tap);
+        p.n_taps = build_tile_table(s, args.in, args.in_pixel_stride, packed.zeros, p0, m, c0, a,
+                                    tap, &p.a_step);
         for (int b = g0; b < g1; ++b) {
           const std::size_t co = static_cast<std::size_t>(b) * k.nr;
           const std::size_t width = f32_conv2d_block_width(s, k, b);
           p.nc = f32_conv2d_block_channels(s, k.nr, b);
-          p.w = packed.weights + block_floats * b + taps * c0 * width;
+          p.w = packed.weights + block_floats * b + (dot ? 0 : taps * c0 * width);
           p.c = args.out + p0 * args.out_pixel_stride + co;
           p.bias = first && packed.bias != nullptr ? packed.bias + co : nullptr;
           p.slopes = packed.slopes != nullptr ? packed.slopes + co : nullptr;

@@ -13,14 +13,17 @@
 namespace panonav::kernels {
 
 struct F32Conv2dMicroArgs {
-  // Input: for each of n_taps active taps, m pointers (one per output pixel), already offset to
-  // the chunk's first channel; a padding tap points at zeros. a[t * m + i].
+  // Input, already offset to the chunk's first channel. With a_step == 0: for each of n_taps
+  // active taps, m pointers (one per output pixel, a padding tap points at zeros), a[t * m + i].
+  // With a_step != 0 the tile is uniform (one output row, no padding inside it): one pointer per
+  // tap, a[t], and pixel i reads a[t] + i * a_step.
   const float* const* a = nullptr;
+  std::size_t a_step = 0;
   const std::uint32_t* tap = nullptr;  // [n_taps] tap index within the packed chunk
   std::size_t n_taps = 0;
   std::size_t kc = 0;  // channels in this chunk
-  // Packed weights of this block and chunk: [tap][kc][nrb], nrb = nc rounded up to vw, aligned
-  // to the vector size.
+  // Packed weights of this block and chunk. kChannels: [tap][kc][nrb], nrb = nc rounded up to
+  // vw. kDot: [tap][ceil(kc / vw)][nc][vw], zero-padded. Aligned to the vector size.
   const float* w = nullptr;
   std::size_t m = 0;   // pixels, 1..mr
   std::size_t nc = 0;  // output channels, 1..nr
@@ -39,7 +42,7 @@ struct F32Conv2dMicroArgs {
 };
 
 // Declarations of every micro-kernel, from the one list.
-#define PANONAV_F32_CONV2D_UKERNEL(isa, mr, nr, vw, fn) void fn(const F32Conv2dMicroArgs& p);
+#define PANONAV_F32_CONV2D_UKERNEL(isa, kind, mr, nr, vw, fn) void fn(const F32Conv2dMicroArgs& p);
 #include "kernels/f32_conv2d_ukernels.inc"
 #undef PANONAV_F32_CONV2D_UKERNEL
 

@@ -55,8 +55,13 @@ void f32_conv2d_tile(const F32Conv2dMicroArgs& p) {
   const std::size_t kc = p.kc;
   for (std::size_t t = 0; t < p.n_taps; ++t) {
     const float* a[M];
+    if (p.a_step != 0) {
 #pragma GCC unroll 16
-    for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
+      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t] + i * p.a_step;
+    } else {
+#pragma GCC unroll 16
+      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
+    }
     const float* w = p.w + static_cast<std::size_t>(p.tap[t]) * kc * kNrb;
     for (std::size_t k = 0; k < kc; ++k) {
       V wv[NV];

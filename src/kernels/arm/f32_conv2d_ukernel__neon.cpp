@@ -3,6 +3,7 @@
 // used by FMLA-by-element, so a broadcast costs one scalar load and no shuffle.
 #include <arm_neon.h>
 
+#include "kernels/f32_conv2d_dot_body.hpp"
 #include "kernels/f32_conv2d_ukernel_body.hpp"
 
 namespace panonav::kernels {
@@ -28,6 +29,8 @@ struct NeonTraits {
   }
   static B bcast(const float* p) { return *p; }
   static V fmadd(B a, V b, V c) { return vfmaq_n_f32(c, b, a); }
+  static V fmadd_v(V a, V b, V c) { return vfmaq_f32(c, a, b); }
+  static float reduce_add(V v) { return vaddvq_f32(v); }
   static V add(V a, V b) { return vaddq_f32(a, b); }
   static V relu(V v) { return vmaxq_f32(v, vdupq_n_f32(0.0f)); }
   static V prelu(V v, V s) {
@@ -43,6 +46,22 @@ void f32_conv2d_ukernel_6x16__neon(const F32Conv2dMicroArgs& p) {
 
 void f32_conv2d_ukernel_12x8__neon(const F32Conv2dMicroArgs& p) {
   f32_conv2d_tile_dispatch<NeonTraits, 12, 2>(p);
+}
+
+void f32_conv2d_ukernel_dot_12x1__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_dot_tile_dispatch<NeonTraits, 12, 1>(p);
+}
+
+void f32_conv2d_ukernel_dot_8x2__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_dot_tile_dispatch<NeonTraits, 8, 2>(p);
+}
+
+void f32_conv2d_ukernel_dot_6x4__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_dot_tile_dispatch<NeonTraits, 6, 4>(p);
+}
+
+void f32_conv2d_ukernel_dot_3x8__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_dot_tile_dispatch<NeonTraits, 3, 8>(p);
 }
 
 }  // namespace panonav::kernels

@@ -3,6 +3,7 @@
 // 16 ymm registers: 12 accumulators, the weight row and a broadcast.
 #include <immintrin.h>
 
+#include "kernels/f32_conv2d_dot_body.hpp"
 #include "kernels/f32_conv2d_ukernel_body.hpp"
 
 namespace panonav::kernels {
@@ -23,6 +24,13 @@ struct Avx2Traits {
   static void store_tail(float* p, V v, int n) { _mm256_maskstore_ps(p, mask(n), v); }
   static B bcast(const float* p) { return _mm256_broadcast_ss(p); }
   static V fmadd(B a, V b, V c) { return _mm256_fmadd_ps(a, b, c); }
+  static V fmadd_v(V a, V b, V c) { return _mm256_fmadd_ps(a, b, c); }
+  static float reduce_add(V v) {
+    __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+    s4 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
+    s4 = _mm_add_ss(s4, _mm_shuffle_ps(s4, s4, 1));
+    return _mm_cvtss_f32(s4);
+  }
   static V add(V a, V b) { return _mm256_add_ps(a, b); }
   static V relu(V v) { return _mm256_max_ps(v, _mm256_setzero_ps()); }
   static V prelu(V v, V s) {
@@ -43,6 +51,18 @@ void f32_conv2d_ukernel_4x24__avx2(const F32Conv2dMicroArgs& p) {
 
 void f32_conv2d_ukernel_12x8__avx2(const F32Conv2dMicroArgs& p) {
   f32_conv2d_tile_dispatch<Avx2Traits, 12, 1>(p);
+}
+
+void f32_conv2d_ukernel_dot_8x1__avx2(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_dot_tile_dispatch<Avx2Traits, 8, 1>(p);
+}
+
+void f32_conv2d_ukernel_dot_4x2__avx2(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_dot_tile_dispatch<Avx2Traits, 4, 2>(p);
+}
+
+void f32_conv2d_ukernel_dot_3x4__avx2(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_dot_tile_dispatch<Avx2Traits, 3, 4>(p);
 }
 
 }  // namespace panonav::kernels

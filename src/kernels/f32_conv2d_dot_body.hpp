@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: Apache-2.0
+// The body of the kDot micro-kernels: lanes run along input channels, one accumulator per
+// (pixel, output channel), reduced across lanes once per tile. Same rules as
+// f32_conv2d_ukernel_body.hpp: internal linkage, included only from ukernel .cpp files after
+// the traits, no std:: function templates. Traits additionally provide fmadd_v(V a, V b, V c)
+// = a * b + c and reduce_add(V) -> float (a fixed order, so the bits are deterministic).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "kernels/f32_conv2d_ukernel.hpp"
+
+namespace panonav::kernels {
+namespace {  // NOLINT(google-build-namespaces, cert-dcl59-cpp): see the file comment
+
+template <class T, std::size_t M, std::size_t NC>
+void f32_conv2d_dot_tile(const F32Conv2dMicroArgs& p) {
+  using V = typename T::V;
+  constexpr std::size_t kL = T::kLanes;
+  const std::size_t kc = p.kc;
+  const std::size_t full = kc / kL;
+  const int rem = static_cast<int>(kc - full * kL);
+  const std::size_t vectors = full + (rem > 0 ? 1 : 0);
+
+  V acc[M][NC];
+#pragma GCC unroll 16
+  for (std::size_t i = 0; i < M; ++i) {
+#pragma GCC unroll 8
+    for (std::size_t j = 0; j < NC; ++j) acc[i][j] = T::zero();
+  }
+
+  for (std::size_t t = 0; t < p.n_taps; ++t) {
+    const float* a[M];
+    if (p.a_step != 0) {
+#pragma GCC unroll 16
+      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t] + i * p.a_step;
+    } else {
+#pragma GCC unroll 16
+      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
+    }
+    const float* w = p.w + static_cast<std::size_t>(p.tap[t]) * vectors * NC * kL;
+    // Whichever operand is fewer stays in registers across the other loop.
+    auto step = [&](std::size_t off, auto load_x) {
+      if constexpr (NC <= M) {
+        V wv[NC];
+#pragma GCC unroll 8
+        for (std::size_t j = 0; j < NC; ++j) wv[j] = T::load(w + j * kL);
+#pragma GCC unroll 16
+        for (std::size_t i = 0; i < M; ++i) {
+          const V x = load_x(a[i] + off);
+#pragma GCC unroll 8
+          for (std::size_t j = 0; j < NC; ++j) acc[i][j] = T::fmadd_v(x, wv[j], acc[i][j]);
+        }
+      } else {
+        V x[M];
+#pragma GCC unroll 16
+        for (std::size_t i = 0; i < M; ++i) x[i] = load_x(a[i] + off);
+#pragma GCC unroll 8
+        for (std::size_t j = 0; j < NC; ++j) {
+          const V wv = T::load(w + j * kL);
+#pragma GCC unroll 16
+          for (std::size_t i = 0; i < M; ++i) acc[i][j] = T::fmadd_v(x[i], wv, acc[i][j]);
+        }
+      }
+      w += NC * kL;
+    };
+    for (std::size_t v = 0; v < full; ++v) {
+      step(v * kL, [](const float* q) { return T::loadu(q); });
+    }
+    if (rem > 0) {
+      step(full * kL, [rem](const float* q) { return T::load_tail(q, rem); });
+    }
+  }
+
+  // Per element now, in scalar: start (old output and bias) + dot product, then the epilogue.
+#pragma GCC unroll 16
+  for (std::size_t i = 0; i < M; ++i) {
+    float* ci = p.c + i * p.c_stride;
+    const float* ri = p.residual_mode != ResidualMode::kNone ? p.r + i * p.r_stride : nullptr;
+#pragma GCC unroll 8
+    for (std::size_t j = 0; j < NC; ++j) {
+      float v = p.load_c ? ci[j] : 0.0f;
+      if (p.bias != nullptr) v += p.bias[j];
+      v += T::reduce_add(acc[i][j]);
+      if (p.last) {
+        if (p.residual_mode == ResidualMode::kBeforeActivation) v += p.r_scale * ri[j];
+        if (p.activation == Activation::kRelu) {
+          v = v > 0.0f ? v : 0.0f;
+        } else if (p.activation == Activation::kPrelu) {
+          v = v > 0.0f ? v : p.slopes[j] * v;
+        }
+        if (p.residual_mode == ResidualMode::kAfterActivation) v += p.r_scale * ri[j];
+      }
+      ci[j] = v;
+    }
+  }
+}
+
+template <class T, std::size_t M, std::size_t NC>
+void f32_conv2d_dot_tile_by_nc(const F32Conv2dMicroArgs& p) {
+  if constexpr (NC >= 1) {
+    if (p.nc == NC) {
+      f32_conv2d_dot_tile<T, M, NC>(p);
+      return;
+    }
+    f32_conv2d_dot_tile_by_nc<T, M, NC - 1>(p);
+  }
+}
+
+template <class T, std::size_t MR, std::size_t NCMAX>
+void f32_conv2d_dot_tile_dispatch(const F32Conv2dMicroArgs& p) {
+  if constexpr (MR >= 1) {
+    if (p.m == MR) {
+      f32_conv2d_dot_tile_by_nc<T, MR, NCMAX>(p);
+      return;
+    }
+    f32_conv2d_dot_tile_dispatch<T, MR - 1, NCMAX>(p);
+  }
+}
+
+}  // namespace
+}  // namespace panonav::kernels
