@@ -18,10 +18,9 @@ template <class T, std::size_t M, std::size_t NC>
 void f32_conv2d_dot_tile(const F32Conv2dMicroArgs& p) {
   using V = typename T::V;
   constexpr std::size_t kL = T::kLanes;
-  const std::size_t kc = p.kc;
-  const std::size_t full = kc / kL;
-  const int rem = static_cast<int>(kc - full * kL);
-  const std::size_t vectors = full + (rem > 0 ? 1 : 0);
+  const std::size_t full = p.k_len / kL;
+  const int rem = static_cast<int>(p.k_len - full * kL);
+  const std::size_t tap_vectors = (p.kc + kL - 1) / kL;
 
   V acc[M][NC];
 #pragma GCC unroll 16
@@ -39,7 +38,7 @@ void f32_conv2d_dot_tile(const F32Conv2dMicroArgs& p) {
 #pragma GCC unroll 16
       for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
     }
-    const float* w = p.w + static_cast<std::size_t>(p.tap[t]) * vectors * NC * kL;
+    const float* w = p.w + static_cast<std::size_t>(p.tap[t]) * tap_vectors * NC * kL;
     // Whichever operand is fewer stays in registers across the other loop.
     auto step = [&](std::size_t off, auto load_x) {
       if constexpr (NC <= M) {

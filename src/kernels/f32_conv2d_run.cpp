@@ -27,10 +27,12 @@ inline int source_index(int i, int n, Padding padding) {
 // tap[t] with the indices of the taps kept: those touching the input for at least one pixel
 // (taps wholly in zero padding would only add zero products). Returns the number kept; sets
 // *step to the pixel step of a uniform table (one pointer per tap) or to 0 for a general one
-// (m pointers per tap). Both give the same pointers, hence the same bits.
+// (m pointers per tap). Both give the same pointers, hence the same bits. With merge_rows a
+// uniform table holds one entry per kernel row (its kw taps read as one run of kw * kc).
 std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t in_stride,
                              const float* zeros, std::size_t p0, std::size_t m, std::size_t c0,
-                             const float** a, std::uint32_t* tap, std::size_t* step) {
+                             bool merge_rows, const float** a, std::uint32_t* tap,
+                             std::size_t* step, bool* merged) {
   const int oy = static_cast<int>(p0 / static_cast<std::size_t>(s.out_w));
   const int ox = static_cast<int>(p0 % static_cast<std::size_t>(s.out_w));
   const std::size_t row_floats = static_cast<std::size_t>(s.in_w) * in_stride;
@@ -43,12 +45,13 @@ std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t 
       const int iy = source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
       if (iy < 0) continue;
       const float* row = in + static_cast<std::size_t>(iy) * row_floats + c0;
-      for (int kx = 0; kx < s.kw; ++kx) {
+      for (int kx = 0; kx < (merge_rows ? 1 : s.kw); ++kx) {
         a[n] = row + static_cast<std::size_t>(ix_first + kx) * in_stride;
         tap[n++] = static_cast<std::uint32_t>(ky * s.kw + kx);
       }
     }
     *step = static_cast<std::size_t>(s.stride) * in_stride;
+    *merged = merge_rows;
     return n;
   }
 
@@ -85,6 +88,7 @@ std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t 
     }
   }
   *step = 0;
+  *merged = false;
   return n;
 }
 
@@ -125,6 +129,12 @@ void f32_conv2d_run(const PackedConv2d& packed, const Conv2dArgs& args, const F3
   p.r_stride = args.residual_pixel_stride;
   p.r_scale = args.residual_scale;
 
+  // Rows of kw taps are contiguous in a dense input and, with one chunk, in the weights too
+  // (kDot pads each tap's channels to vw, so there only when vw divides cin).
+  const bool merge_rows = s.kw > 1 && packed.chunks == 1 &&
+                          args.in_pixel_stride == static_cast<std::size_t>(s.cin) &&
+                          (!dot || s.cin % k.vw == 0);
+
   for (int chunk = 0; chunk < packed.chunks; ++chunk) {
     const std::size_t c0 = static_cast<std::size_t>(chunk) * packed.kc;
     const std::size_t kcc = s.cin - c0 < static_cast<std::size_t>(packed.kc)
@@ -142,8 +152,10 @@ void f32_conv2d_run(const PackedConv2d& packed, const Conv2dArgs& args, const F3
                                   ? pixels - p0
                                   : static_cast<std::size_t>(k.mr);
         p.m = m;
-        p.n_taps = build_tile_table(s, args.in, args.in_pixel_stride, packed.zeros, p0, m, c0, a,
-                                    tap, &p.a_step);
+        bool merged = false;
+        p.n_taps = build_tile_table(s, args.in, args.in_pixel_stride, packed.zeros, p0, m, c0,
+                                    merge_rows, a, tap, &p.a_step, &merged);
+        p.k_len = merged ? kcc * s.kw : kcc;
         for (int b = g0; b < g1; ++b) {
           const std::size_t co = static_cast<std::size_t>(b) * k.nr;
           const std::size_t width = f32_conv2d_block_width(s, k, b);

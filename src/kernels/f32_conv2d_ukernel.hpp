@@ -21,7 +21,11 @@ struct F32Conv2dMicroArgs {
   std::size_t a_step = 0;
   const std::uint32_t* tap = nullptr;  // [n_taps] tap index within the packed chunk
   std::size_t n_taps = 0;
-  std::size_t kc = 0;  // channels in this chunk
+  std::size_t kc = 0;  // channels in this chunk (sets the weights' per-tap stride)
+  // Consecutive values each tap entry reads from its input pointers and the weights: kc, or
+  // kw * kc when a uniform tile over a dense input merges the kw taps of a kernel row (they are
+  // contiguous in both; same products in the same order, so the same bits).
+  std::size_t k_len = 0;
   // Packed weights of this block and chunk. kChannels: [tap][kc][nrb], nrb = nc rounded up to
   // vw. kDot: [tap][ceil(kc / vw)][nc][vw], zero-padded. Aligned to the vector size.
   const float* w = nullptr;

@@ -63,7 +63,7 @@ void f32_conv2d_tile(const F32Conv2dMicroArgs& p) {
       for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
     }
     const float* w = p.w + static_cast<std::size_t>(p.tap[t]) * kc * kNrb;
-    for (std::size_t k = 0; k < kc; ++k) {
+    for (std::size_t k = 0; k < p.k_len; ++k) {
       V wv[NV];
 #pragma GCC unroll 8
       for (std::size_t j = 0; j < NV; ++j) wv[j] = T::load(w + j * kL);

@@ -227,6 +227,26 @@ TEST(F32Conv2d, IdenticalBitsForAnyTaskGridAndOrder) {
   }
 }
 
+// A dense input lets uniform tiles read a whole kernel row as one run; a channel slice of a
+// wider tensor cannot. Same products in the same order, so the bits must match exactly.
+TEST(F32Conv2d, DenseAndSlicedInputsGiveIdenticalBits) {
+  for (const int cin : {3, 16}) {
+    ConvCase dense;
+    dense.shape = make_shape(9, 20, cin, 20, 3, 1, 1, Padding::kCircular);
+    dense.activation = Activation::kRelu;
+    ConvCase sliced = dense;
+    sliced.in_extra = 5;
+    for (const F32Conv2dUkernel* k : usable_ukernels()) {
+      ConvData a(dense, 11), b(sliced, 11);  // same seed: same values in the real channels
+      Packed pa = pack_or_die(dense, a, *k), pb = pack_or_die(sliced, b, *k);
+      run_tasks(pa.conv, a.args(dense), F32Conv2dTasks{});
+      run_tasks(pb.conv, b.args(sliced), F32Conv2dTasks{});
+      EXPECT_EQ(std::memcmp(a.out.data(), b.out.data(), a.out.size() * sizeof(float)), 0)
+          << k->name << " cin " << cin;
+    }
+  }
+}
+
 TEST(F32Conv2d, TaskGridsBalanceTinyAndHugeLayers) {
   const Conv2dShape tiny = make_shape(8, 16, 2048, 2048, 1, 1, 0, Padding::kZero);
   const Conv2dShape huge = make_shape(256, 512, 16, 16, 3, 1, 1, Padding::kCircular);
