@@ -201,6 +201,10 @@ class Parser {
 
   Result<Value> parse_value(int depth) {
     const std::size_t start = pos_;
+    if (++values_ > options_.max_values) {
+      return fail_at(
+          start, "more than " + std::to_string(options_.max_values) + " values in the document");
+    }
     switch (peek()) {
       case '{':
         return parse_object(depth + 1);
@@ -459,6 +463,7 @@ class Parser {
   std::string_view s_;
   ParseOptions options_;
   std::size_t pos_ = 0;
+  std::size_t values_ = 0;
 };
 
 }  // namespace

@@ -86,6 +86,10 @@ struct Member {
 struct ParseOptions {
   // Arrays and objects nested deeper than this are refused; keeps recursion bounded.
   int max_depth = 64;
+  // Documents with more values than this are refused: a value costs about a hundred bytes
+  // parsed, so a 100 MiB input of "0," would otherwise take gigabytes. A published-size
+  // safetensors header holds about 11 000 values.
+  std::size_t max_values = std::size_t{1} << 18;
 };
 
 // Parses exactly one JSON value, optionally surrounded by whitespace. Errors are

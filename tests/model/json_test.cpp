@@ -212,6 +212,21 @@ TEST(Json, ManyKeysWithOneDuplicate) {
   EXPECT_NE(msg.find("at byte " + std::to_string(dup_at)), std::string::npos) << msg;
 }
 
+TEST(Json, ValueBudget) {
+  ParseOptions three;
+  three.max_values = 3;
+  EXPECT_TRUE(parse("[1, 2]", three).is_ok());               // the array and two numbers
+  EXPECT_TRUE(parse(R"({"a": 1, "b": 2})", three).is_ok());  // keys are not values
+  const Result<Value> r = parse("[1, 2, 3]", three);
+  ASSERT_FALSE(r.is_ok());
+  EXPECT_EQ(r.status().message(), "at byte 7: more than 3 values in the document");
+  // The default admits 2^18 values and refuses one more.
+  std::string big = "[0";
+  for (int i = 1; i < (1 << 18) - 1; ++i) big += ",0";
+  EXPECT_TRUE(parse(big + "]").is_ok());
+  EXPECT_NE(parse_error(big + ",0]").find("more than 262144 values"), std::string::npos);
+}
+
 std::string nested(int depth) {
   return std::string(depth, '[') + std::string(depth, ']');
 }

@@ -137,6 +137,14 @@ TEST(Safetensors, HeaderLengthOverTheLimit) {
   expect_error(parse_status(b), StatusCode::kDataLoss, {"exceeds the limit"});
 }
 
+TEST(Safetensors, HugeShapeArrayIsRefusedWhileParsing) {
+  SafetensorsBuilder b = small_file();
+  std::string shape = "[1";
+  for (int i = 0; i < (1 << 18); ++i) shape += ",1";
+  b.raw_shape["a"] = shape + "]";
+  expect_error(parse_status(b), StatusCode::kDataLoss, {"not valid JSON", "more than 262144"});
+}
+
 TEST(Safetensors, BadJson) {
   SafetensorsBuilder b = small_file();
   b.raw_header = R"({"a": {"dtype": "F32", "shape": [2, 3], "data_offsets": [0, 24]},})";
