@@ -54,10 +54,15 @@ std::size_t align64(std::size_t n) {
 // (4 cycles per dependent accumulator), plus loop overhead. The m input loads hit L1 (a tile's
 // input is small and reused); the n weight vectors cost 1/2 cycle each from L1, but about 2
 // from L2, which is where they come from when the block's weight panel outgrows L1.
+// Beyond about 10 input pointers x86-64 runs out of general registers and reloads the rest
+// from the stack every step. Measured on AVX-512: with n >= 2 (FMA-bound steps) 12-pixel
+// tiles trail 6- and 8-pixel ones by 5-10%; with n == 1 they still win, so only the former
+// pays.
 double tile_step_cost(int m, int n, bool weights_in_l1) {
   const double fma = m * n / 2.0;
   const double loads = weights_in_l1 ? (m + n) / 2.0 : m / 2.0 + 2.0 * n;
-  return std::max({fma, loads, 4.0}) + 1.0;
+  const double spills = m > 10 && n >= 2 ? 0.5 * (m - 10) : 0.0;
+  return std::max({fma, loads, 4.0}) + 1.0 + spills;
 }
 
 // Relative cycles of one tile of m pixels in block b: its reduction steps, the indirection
@@ -157,6 +162,9 @@ const F32Conv2dUkernel* f32_conv2d_choose(const Conv2dShape& shape, Isa isa) {
   double best_cost = 0.0;
   for (const F32Conv2dUkernel& k : kUkernels) {
     if (k.isa != isa) continue;
+    // kDot only where channel vectors cannot be filled: its many re-reads of the input per
+    // block lose to kChannels otherwise, more than the cost model captures.
+    if (k.kind == F32Conv2dUkernelKind::kDot && shape.cout >= k.vw) continue;
     const double cost = ukernel_cost(shape, k);
     if (best == nullptr || cost < best_cost) {
       best = &k;
