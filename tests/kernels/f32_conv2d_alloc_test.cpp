@@ -18,35 +18,42 @@ namespace {
 std::atomic<long> g_news{0};
 }  // namespace
 
-// Replacements for the whole test binary; they only count and forward to malloc.
+// Replacements for the whole test binary; they only count and forward to malloc. The C
+// allocator is reached through volatile pointers so that GCC cannot pair a free() with the
+// new-expression that allocated (its -Wmismatched-new-delete would fire).
+namespace {
+void* (*volatile g_malloc)(std::size_t) = std::malloc;
+void (*volatile g_free)(void*) = std::free;
+}  // namespace
+
 void* operator new(std::size_t n) {
   g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  if (void* p = g_malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n) {
   return operator new(n);
 }
 void operator delete(void* p) noexcept {
-  std::free(p);
+  g_free(p);
 }
 void operator delete[](void* p) noexcept {
-  std::free(p);
+  g_free(p);
 }
 void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
+  g_free(p);
 }
 void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
+  g_free(p);
 }
 
 namespace panonav::kernels {
 namespace {
 
 TEST(F32Conv2dAllocations, RunAllocatesNothing) {
-  {  // the counter sees allocations at all
+  {  // the counter sees allocations at all (an explicit call cannot be elided)
     const long start = g_news.load();
-    std::vector<int> probe(7);
+    ::operator delete(::operator new(16));
     EXPECT_GT(g_news.load(), start);
   }
   testing::ConvCase c;
