@@ -23,8 +23,8 @@ PANONAV_F32_CONV2D_UKERNEL(Isa::kAvx512, kDot, 3, 8, 16, f32_conv2d_ukernel_dot_
 #endif
 
 #if defined(__aarch64__)
-PANONAV_F32_CONV2D_UKERNEL(Isa::kNeon, kChannels, 6, 16, 4, f32_conv2d_ukernel_6x16__neon)
-PANONAV_F32_CONV2D_UKERNEL(Isa::kNeon, kChannels, 12, 8, 4, f32_conv2d_ukernel_12x8__neon)
+PANONAV_F32_CONV2D_UKERNEL(Isa::kNeon, kChannels, 4, 16, 4, f32_conv2d_ukernel_4x16__neon)
+PANONAV_F32_CONV2D_UKERNEL(Isa::kNeon, kChannels, 8, 8, 4, f32_conv2d_ukernel_8x8__neon)
 PANONAV_F32_CONV2D_UKERNEL(Isa::kNeon, kDot, 12, 1, 4, f32_conv2d_ukernel_dot_12x1__neon)
 PANONAV_F32_CONV2D_UKERNEL(Isa::kNeon, kDot, 8, 2, 4, f32_conv2d_ukernel_dot_8x2__neon)
 PANONAV_F32_CONV2D_UKERNEL(Isa::kNeon, kDot, 6, 4, 4, f32_conv2d_ukernel_dot_6x4__neon)

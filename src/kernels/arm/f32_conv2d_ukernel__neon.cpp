@@ -40,12 +40,14 @@ struct NeonTraits {
 
 }  // namespace
 
-void f32_conv2d_ukernel_6x16__neon(const F32Conv2dMicroArgs& p) {
-  f32_conv2d_tile_dispatch<NeonTraits, 6, 4>(p);
+// Each pixel's input value occupies a vector register too, so m * nv accumulators + nv weight
+// rows + m inputs must fit in 32: 4x16 takes 24, 8x8 takes 26 (6x16 would need 34 and spill).
+void f32_conv2d_ukernel_4x16__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_tile_dispatch<NeonTraits, 4, 4>(p);
 }
 
-void f32_conv2d_ukernel_12x8__neon(const F32Conv2dMicroArgs& p) {
-  f32_conv2d_tile_dispatch<NeonTraits, 12, 2>(p);
+void f32_conv2d_ukernel_8x8__neon(const F32Conv2dMicroArgs& p) {
+  f32_conv2d_tile_dispatch<NeonTraits, 8, 2>(p);
 }
 
 void f32_conv2d_ukernel_dot_12x1__neon(const F32Conv2dMicroArgs& p) {
