@@ -29,8 +29,14 @@ class Builder {
   Result<Graph> build();
 
  private:
-  const TensorDesc& desc(TensorRef r) const {
-    return g_.tensors[static_cast<std::size_t>(r.tensor)];
+  // A copy, not a reference: new_tensor() grows the vector and would leave a reference
+  // dangling (AddressSanitizer found exactly that).
+  struct Dims {
+    int h, w, c;
+  };
+  Dims desc(TensorRef r) const {
+    const TensorDesc& d = g_.tensors[static_cast<std::size_t>(r.tensor)];
+    return {d.h, d.w, d.c};
   }
 
   TensorRef new_tensor(std::string name, int h, int w, int c, DataType type = DataType::kF32) {
@@ -83,7 +89,7 @@ class Builder {
 Status Builder::emit_conv(std::string name, TensorRef in, TensorRef out, int k, int stride,
                           Padding padding, std::vector<float> weights, std::vector<float> bias,
                           Act act, std::vector<float> slopes, const Epilogue& ep) {
-  const TensorDesc& di = desc(in);
+  const Dims di = desc(in);
   ConvLayer layer;
   layer.shape.in_h = di.h;
   layer.shape.in_w = di.w;
@@ -95,7 +101,7 @@ Status Builder::emit_conv(std::string name, TensorRef in, TensorRef out, int k, 
   layer.shape.out_h = (di.h + 2 * layer.shape.pad - k) / stride + 1;
   layer.shape.out_w = (di.w + 2 * layer.shape.pad - k) / stride + 1;
   layer.shape.cout = out.c;
-  const TensorDesc& dout = desc(out);
+  const Dims dout = desc(out);
   if (dout.h != layer.shape.out_h || dout.w != layer.shape.out_w) {
     return internal_error(name + ": output tensor is " + std::to_string(dout.h) + "x" +
                           std::to_string(dout.w) + ", the convolution gives " +
@@ -147,7 +153,7 @@ Status Builder::conv(const std::string& name, const std::string& wname, const st
 
 Result<TensorRef> Builder::circ_conv(const std::string& p, TensorRef in, int out_c, int k, bool bn,
                                      Act act, const Epilogue& ep, TensorRef out) {
-  const TensorDesc& di = desc(in);
+  const Dims di = desc(in);
   if (!out.valid()) out = new_tensor(p, di.h, di.w, out_c);
   PANONAV_RETURN_IF_ERROR(conv(p, p + ".Conv.weight", p + ".Conv.bias", bn ? p + ".bn" : "",
                                p + ".prelu.weight", in, out, k, 1, Padding::kCircular, act, ep));
@@ -166,7 +172,7 @@ Result<TensorRef> Builder::wconv(const std::string& p, TensorRef in, int out_c, 
 // BN-scaled conv_lg(loc); `out` then gets PReLU(AF2 of FastFC) and the + glo residual.
 Status Builder::spectra(const std::string& f, TensorRef glo, TensorRef out) {
   const std::string s = f + ".conv_gg";
-  const TensorDesc& dg = desc(glo);
+  const Dims dg = desc(glo);
   const int h = glo.c;
   const int m = h / 2;
   TensorRef a = new_tensor(s + ".a", dg.h, dg.w, m);
@@ -234,7 +240,7 @@ Status Builder::spectra(const std::string& f, TensorRef glo, TensorRef out) {
 
 Result<TensorRef> Builder::fourier_block(const std::string& b, TensorRef in) {
   const std::string f = b + ".block.0";
-  const TensorDesc& di = desc(in);
+  const Dims di = desc(in);
   const int c = in.c;
   const int h = c / 2;
   TensorRef loc = slice(in, 0, h);
@@ -312,14 +318,14 @@ TensorRef Builder::resize(const std::string& name, TensorRef in, TensorRef out,
 }
 
 TensorRef Builder::down(const std::string& name, TensorRef in) {
-  const TensorDesc& d = desc(in);
+  const Dims d = desc(in);
   TensorRef out = new_tensor(name, d.h / 2, d.w / 2, in.c);
   return resize(name, in, out, kernels::ResizeMode::kHalfPixel, 0.5f, false, 1.0f);
 }
 
 Result<TensorRef> Builder::resnet_block(const std::string& p, TensorRef in, int planes,
                                         int stride) {
-  const TensorDesc& di = desc(in);
+  const Dims di = desc(in);
   const bool bottleneck = cfg_.backbone == Backbone::kResNet50;
   const int out_c = planes * cfg_.expansion();
   const int oh = (di.h + 2 - 3) / stride + 1;
@@ -356,7 +362,7 @@ Result<TensorRef> Builder::resnet_block(const std::string& p, TensorRef in, int 
 
 Result<std::array<TensorRef, 4>> Builder::backbone(TensorRef x) {
   const std::string p = "feature_extractor.encoder.";
-  const TensorDesc& dx = desc(x);
+  const Dims dx = desc(x);
   TensorRef stem = new_tensor(p + "conv1", dx.h / 2, dx.w / 2, cfg_.stem_width);
   PANONAV_RETURN_IF_ERROR(conv(p + "conv1", p + "conv1.weight", "", p + "bn1", "", x, stem, 7, 2,
                                Padding::kZero, Act::kRelu));
@@ -432,7 +438,7 @@ Result<Graph> Builder::build() {
     PANONAV_ASSIGN_OR_RETURN(TensorRef u,
                              wconv("Decoder.convB" + n, d[static_cast<std::size_t>(3 - k)],
                                    cfg_.feature_width(k - 1), Act::kPrelu));
-    const TensorDesc& ds = desc(skip);
+    const Dims ds = desc(skip);
     TensorRef t = new_tensor("Decoder.up" + n, ds.h, ds.w, skip.c);
     resize("Decoder.up" + n, u, t, kernels::ResizeMode::kHalfPixel, 2.0f, false, 1.0f, skip, alpha);
     PANONAV_ASSIGN_OR_RETURN(d[static_cast<std::size_t>(4 - k)],
@@ -443,7 +449,7 @@ Result<Graph> Builder::build() {
     PANONAV_ASSIGN_OR_RETURN(
         TensorRef c, wconv(p + ".0", d[static_cast<std::size_t>(2 + u)],
                            cfg_.decoder_tail[static_cast<std::size_t>(u - 1)], Act::kPrelu));
-    const TensorDesc& dc = desc(c);
+    const Dims dc = desc(c);
     TensorRef up = new_tensor(p + ".up", dc.h * 2, dc.w * 2, c.c);
     resize(p + ".up", c, up, kernels::ResizeMode::kHalfPixel, 2.0f, false, 1.0f);
     PANONAV_ASSIGN_OR_RETURN(d[static_cast<std::size_t>(3 + u)], fourier_block(p + ".2", up));
