@@ -103,10 +103,16 @@ int cmd_bench(int argc, char** argv) {
         "{\"ms_per_frame\": %.3f, \"ms_min\": %.3f, \"ms_max\": %.3f, "
         "\"gmac_per_frame\": %.4f, \"gmac_per_s\": %.3f, \"arena_bytes\": %zu, "
         "\"arena_lower_bound_bytes\": %zu, \"weight_bytes\": %zu, \"threads\": %d, "
-        "\"frames\": %d, \"isa\": \"%s\", \"precision\": \"%s\", \"kinds\": {",
-        median, sorted.front(), sorted.back(), gmac, gmac / (median * 1e-3), mem.arena_bytes,
+        "\"frames\": %d, \"isa\": \"%s\", \"precision\": \"%s\", ",
+        median, sorted.front(), sorted.back(), gmac, gmacs, mem.arena_bytes,
         mem.arena_lower_bound_bytes, mem.weight_bytes, engine->threads(), *frames,
         engine->isa_name(), cfg.precision.c_str());
+    if (peak > 0) {
+      std::printf(
+          "\"peak_gmac_per_s\": %.2f, \"peak_isa\": \"%s\", \"percent_of_peak\": %.1f, ",
+          peak, peak_isa, 100.0 * gmacs / peak);
+    }
+    std::printf("\"kinds\": {");
     bool first = true;
     for (const auto& [name, k] : kinds) {
       std::printf("%s\"%s\": {\"ms\": %.3f, \"gmac\": %.4f, \"count\": %d}", first ? "" : ", ",
