@@ -83,6 +83,10 @@ if(PANONAV_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+if(PANONAV_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
 if(PANONAV_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()

@@ -5,7 +5,12 @@ set(panonav_kernels_sources
   f32_conv2d_pack.cpp
   f32_conv2d_run.cpp
   f32_conv2d_ukernel__scalar.cpp
-  reference/f32_conv2d__scalar.cpp)
+  reference/f32_conv2d__scalar.cpp
+  reference/f32_resize_bilinear__scalar.cpp
+  reference/f32_maxpool3x3s2p1__scalar.cpp
+  reference/f32_add__scalar.cpp
+  reference/f32_normalize_rgb__scalar.cpp
+  reference/f32_argmax_u8__scalar.cpp)
 
 # Per-ISA files get their instruction-set flags alone; dispatch decides at run time whether
 # their functions may be called.

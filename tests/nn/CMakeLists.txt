@@ -1,12 +1,7 @@
 # The planner is pure and needs nothing else of nn, so its test compiles it alone.
 panonav_add_test(nn_planner_test memory_planner_test.cpp
                  ${PROJECT_SOURCE_DIR}/src/nn/memory_planner.cpp LINK panonav_base)
-panonav_add_test(nn_pointwise_test pointwise_test.cpp
-  ${PROJECT_SOURCE_DIR}/src/kernels/reference/f32_resize_bilinear__scalar.cpp
-  ${PROJECT_SOURCE_DIR}/src/kernels/reference/f32_maxpool3x3s2p1__scalar.cpp
-  ${PROJECT_SOURCE_DIR}/src/kernels/reference/f32_add__scalar.cpp
-  ${PROJECT_SOURCE_DIR}/src/kernels/reference/f32_argmax_u8__scalar.cpp
-  LINK panonav_base)
+panonav_add_test(nn_pointwise_test pointwise_test.cpp LINK panonav_kernels panonav_base)
 panonav_add_test(nn_parity_test parity_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp)
 if(PANONAV_LONG_TESTS)
   add_test(NAME nn_parity_published
