@@ -55,6 +55,9 @@ class Engine {
   };
   static Result<Plan> plan(const FredsnetConfig& config, const EngineOptions& options = {});
 
+  // The activation arena create() needs for `model` with `options`, in bytes.
+  static Result<std::size_t> arena_bytes(const Model& model, const EngineOptions& options = {});
+
   Engine(Engine&&) noexcept;
   Engine& operator=(Engine&&) noexcept;
   ~Engine();
@@ -65,6 +68,7 @@ class Engine {
 
   const FredsnetConfig& config() const;
   MemoryReport memory() const;
+  std::size_t arena_bytes() const { return memory().arena_bytes; }
   std::uint64_t macs_per_frame() const;
   int threads() const;
   const char* isa_name() const;

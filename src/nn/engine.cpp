@@ -210,6 +210,11 @@ Result<Engine::Plan> Engine::plan(const FredsnetConfig& config, const EngineOpti
   return p;
 }
 
+Result<std::size_t> Engine::arena_bytes(const Model& model, const EngineOptions& options) {
+  PANONAV_ASSIGN_OR_RETURN(Plan p, plan(model.config(), options));
+  return p.memory.arena_bytes;
+}
+
 Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
                               std::span<std::byte> arena) {
   if (options.threads < 1 || options.threads > 256) {

@@ -143,9 +143,13 @@ TEST_P(Parity, CallerProvidedArena) {
   ASSERT_FALSE(refused.is_ok());
   EXPECT_EQ(refused.status().code(), StatusCode::kResourceExhausted);
 
-  AlignedBuffer arena(plan->memory.arena_bytes);
+  auto needed = Engine::arena_bytes(ref.model, {});
+  ASSERT_TRUE(needed.is_ok());
+  EXPECT_EQ(*needed, plan->memory.arena_bytes);
+  AlignedBuffer arena(*needed);
   auto engine = Engine::create(ref.model, {}, arena.span());
   ASSERT_TRUE(engine.is_ok()) << engine.status().to_string();
+  EXPECT_EQ(engine->arena_bytes(), *needed);
   InferenceOutputs out;
   ASSERT_TRUE(engine->run(ref.input.data.data(), 0, &out).is_ok());
   const auto* base = reinterpret_cast<const std::byte*>(out.depth);
