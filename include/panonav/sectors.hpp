@@ -34,4 +34,24 @@ struct SectorScan {
   float centre_angle_rad(int i) const { return static_cast<float>(i) * angle_increment_rad; }
 };
 
+// "unknown", "free", "obstacle".
+const char* sector_state_name(SectorState state);
+
+// The scan as a planner's range array (the shape of ROS sensor_msgs/LaserScan): ranges[j] is at
+// angle_min + j * angle_increment, with angle_min = -(count / 2) * angle_increment so the array
+// runs from behind the robot, through its right, forward, left, back to behind (counter-clockwise).
+// Conventions follow ROS REP 117: an obstacle gives its range; a free sector whose free distance
+// reached range_max gives +inf ("nothing within range"); a free sector that saw floor only up to
+// a shorter distance gives that distance, because what lies beyond it was not seen and must not
+// be reported as open; an unknown sector gives NaN.
+struct LaserScan {
+  int count = 0;
+  float angle_min = 0.0f;
+  float angle_increment = 0.0f;
+  float range_max = 0.0f;
+  std::array<float, kMaxSectors> ranges{};
+};
+
+LaserScan to_laser_scan(const SectorScan& scan, float range_max);
+
 }  // namespace panonav

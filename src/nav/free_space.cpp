@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "nav/free_space.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+namespace panonav::nav {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Mat3 {
+  double m[3][3];
+};
+
+Mat3 mul(const Mat3& a, const Mat3& b) {
+  Mat3 r{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) r.m[i][j] += a.m[i][k] * b.m[k][j];
+    }
+  }
+  return r;
+}
+
+Mat3 camera_to_robot(const FreeSpaceOptions& o) {
+  const double cr = std::cos(o.roll_rad), sr = std::sin(o.roll_rad);
+  const double cp = std::cos(o.pitch_rad), sp = std::sin(o.pitch_rad);
+  const double cy = std::cos(o.yaw_rad), sy = std::sin(o.yaw_rad);
+  const Mat3 rx{{{1, 0, 0}, {0, cr, -sr}, {0, sr, cr}}};
+  const Mat3 ry{{{cp, 0, sp}, {0, 1, 0}, {-sp, 0, cp}}};
+  const Mat3 rz{{{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}}};
+  return mul(rz, mul(ry, rx));
+}
+
+std::string size_text(int w, int h) {
+  return std::to_string(w) + "x" + std::to_string(h);
+}
+
+}  // namespace
+
+Result<FreeSpace> FreeSpace::create(const FreeSpaceOptions& options, int width, int height) {
+  PANONAV_RETURN_IF_ERROR(validate(options));
+  // Two pixels per axis is the least that still has a left/right and an up/down.
+  if (width < 2 || height < 2 || width > 16384 || height > 8192) {
+    return invalid_argument("free space: map size " + size_text(width, height) +
+                            " is outside 2x2..16384x8192");
+  }
+  FreeSpace fs;
+  fs.options_ = options;
+  fs.width_ = width;
+  fs.height_ = height;
+  fs.has_offset_ = options.offset_x_m != 0.0f || options.offset_y_m != 0.0f;
+  const double increment = 2.0 * kPi / options.sectors;
+  fs.inv_increment_ = static_cast<float>(1.0 / increment);
+
+  const auto n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  fs.ray_x_.resize(n);
+  fs.ray_y_.resize(n);
+  fs.ray_z_.resize(n);
+  fs.ray_h_.resize(n);
+  fs.ray_sector_.resize(n);
+  fs.tag_.resize(n);
+  fs.range_.resize(n);
+  fs.sorted_.resize(n);
+  fs.bucket_count_.resize(2 * static_cast<std::size_t>(options.sectors));
+  fs.bucket_pos_.resize(fs.bucket_count_.size());
+  fs.valid_count_.resize(static_cast<std::size_t>(options.sectors));
+
+  const Mat3 r = camera_to_robot(options);
+  for (int v = 0; v < height; ++v) {
+    // Row 0 looks up; pixel centres sit half a pixel in from the poles.
+    const double el = kPi / 2 - kPi * (v + 0.5) / height;
+    for (int u = 0; u < width; ++u) {
+      // The image centre looks forward and azimuth grows to the left (counter-clockwise seen
+      // from above), so the left edge is behind-left and the right edge behind-right.
+      const double az = kPi * (1.0 - 2.0 * (u + 0.5) / width);
+      const double c[3] = {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
+      double d[3];
+      for (int i = 0; i < 3; ++i) d[i] = r.m[i][0] * c[0] + r.m[i][1] * c[1] + r.m[i][2] * c[2];
+      const std::size_t p = static_cast<std::size_t>(v) * width + u;
+      fs.ray_x_[p] = static_cast<float>(d[0]);
+      fs.ray_y_[p] = static_cast<float>(d[1]);
+      fs.ray_z_[p] = static_cast<float>(d[2]);
+      fs.ray_h_[p] = static_cast<float>(std::hypot(d[0], d[1]));
+      const double s = std::floor(std::atan2(d[1], d[0]) / increment + 0.5);
+      const int sector = static_cast<int>(s) % options.sectors;
+      fs.ray_sector_[p] =
+          static_cast<std::uint16_t>(sector < 0 ? sector + options.sectors : sector);
+    }
+  }
+  return fs;
+}
+
+Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, SectorScan& out) {
+  if (width_ == 0) return failed_precondition("free space: compute() before create()");
+  if (depth.data == nullptr || labels.data == nullptr) {
+    return invalid_argument("free space: depth or label view has no data");
+  }
+  if (depth.width != width_ || depth.height != height_) {
+    return invalid_argument("free space: depth map is " + size_text(depth.width, depth.height) +
+                            ", expected " + size_text(width_, height_));
+  }
+  if (labels.width != width_ || labels.height != height_) {
+    return invalid_argument("free space: label map is " + size_text(labels.width, labels.height) +
+                            ", expected " + size_text(width_, height_));
+  }
+  if (depth.row_stride < static_cast<std::size_t>(width_) ||
+      labels.row_stride < static_cast<std::size_t>(width_)) {
+    return invalid_argument("free space: a row stride is smaller than the width");
+  }
+
+  const FreeSpaceOptions& o = options_;
+  const int n_sectors = o.sectors;
+  std::fill(bucket_count_.begin(), bucket_count_.end(), 0);
+  std::fill(valid_count_.begin(), valid_count_.end(), 0);
+  const float tz = o.mount_height_m;
+  const float tx = o.offset_x_m;
+  const float ty = o.offset_y_m;
+  const float inc = 1.0f / inv_increment_;
+
+  for (int v = 0; v < height_; ++v) {
+    const float* drow = depth.row(v);
+    const std::uint8_t* lrow = labels.row(v);
+    const std::size_t base = static_cast<std::size_t>(v) * width_;
+    for (int u = 0; u < width_; ++u) {
+      const std::size_t p = base + u;
+      tag_[p] = kNoBucket;
+      const float d = drow[u];
+      // Written so that NaN fails too.
+      if (!(d > 0.0f && d < std::numeric_limits<float>::infinity())) continue;
+      ++valid_count_[ray_sector_[p]];
+      const std::uint8_t label = lrow[u];
+      if (label == o.ceiling_label) continue;
+      const float z = tz + d * ray_z_[p];
+      if (z > o.robot_height_m) continue;
+      int kind;  // 0 obstacle, 1 floor
+      if (label == o.floor_label) {
+        kind = std::fabs(z) <= o.floor_tolerance_m ? 1 : 0;
+      } else if (z >= o.min_obstacle_height_m || z < -o.floor_tolerance_m) {
+        kind = 0;
+      } else {
+        continue;
+      }
+      float range;
+      int sector;
+      if (!has_offset_) {
+        range = d * ray_h_[p];
+        sector = ray_sector_[p];
+      } else {
+        const float x = tx + d * ray_x_[p];
+        const float y = ty + d * ray_y_[p];
+        range = std::sqrt(x * x + y * y);
+        sector = static_cast<int>(std::floor(std::atan2(y, x) * inv_increment_ + 0.5f));
+        sector %= n_sectors;
+        if (sector < 0) sector += n_sectors;
+      }
+      if (kind == 0 && range > o.max_range_m) continue;
+      const int bucket = 2 * sector + kind;
+      tag_[p] = static_cast<std::uint16_t>(bucket);
+      range_[p] = range;
+      ++bucket_count_[bucket];
+    }
+  }
+
+  int pos = 0;
+  for (std::size_t b = 0; b < bucket_count_.size(); ++b) {
+    bucket_pos_[b] = pos;
+    pos += bucket_count_[b];
+  }
+  const std::size_t n = tag_.size();
+  for (std::size_t p = 0; p < n; ++p) {
+    if (tag_[p] != kNoBucket) sorted_[bucket_pos_[tag_[p]]++] = range_[p];
+  }
+
+  const float frac = o.percentile / 100.0f;
+  out.count = n_sectors;
+  out.angle_increment_rad = inc;
+  int start = 0;
+  for (int s = 0; s < n_sectors; ++s) {
+    const int n_obs = bucket_count_[2 * s];
+    const int n_floor = bucket_count_[2 * s + 1];
+    float* obs = sorted_.data() + start;
+    float* flo = obs + n_obs;
+    start += n_obs + n_floor;
+    Sector& sec = out.sectors[static_cast<std::size_t>(s)];
+    sec = Sector{};
+    if (valid_count_[s] < o.min_valid_pixels) continue;
+    if (n_obs >= o.min_obstacle_pixels) {
+      const int k = static_cast<int>(frac * static_cast<float>(n_obs - 1));
+      std::nth_element(obs, obs + k, obs + n_obs);
+      sec.range_m = obs[k];
+      sec.state = SectorState::kObstacle;
+    } else if (n_floor >= o.min_floor_pixels) {
+      // Floor pixels thin out with the square of range, so a percentile of them would sit far
+      // short of the farthest floor; the min_floor_pixels-th farthest rejects stray far labels.
+      const int k = n_floor - o.min_floor_pixels;
+      std::nth_element(flo, flo + k, flo + n_floor);
+      sec.range_m = std::min(flo[k], o.max_range_m);
+      sec.state = SectorState::kFree;
+    }
+  }
+  return Status::ok();
+}
+
+}  // namespace panonav::nav

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: Apache-2.0
+// What FreeSpace needs to know about the robot and the camera, with defaults for a small indoor
+// robot. Frames and conventions are defined in docs/SECTORS.md.
+#pragma once
+
+#include <cstdint>
+
+#include "panonav/status.hpp"
+
+namespace panonav::nav {
+
+struct FreeSpaceOptions {
+  int sectors = 72;  // N: sector i is centred on 360 * i / N degrees (REP 103, counter-clockwise)
+
+  // The camera in the robot frame (x forward, y left, z up, origin on the floor under the
+  // robot's centre). The camera-to-robot rotation is Rz(yaw) * Ry(pitch) * Rx(roll).
+  float mount_height_m = 0.5f;
+  float roll_rad = 0.0f;
+  float pitch_rad = 0.0f;  // positive tips the camera's forward axis down (right-hand about y)
+  float yaw_rad = 0.0f;
+  float offset_x_m = 0.0f;
+  float offset_y_m = 0.0f;
+
+  float min_obstacle_height_m = 0.05f;  // lower non-floor points are the floor's own clutter
+  float robot_height_m = 1.0f;          // higher points cannot be hit
+  float floor_tolerance_m = 0.05f;      // floor-labelled points further off z = 0 are obstacles
+  float max_range_m = 10.0f;            // free distances are capped here; obstacles beyond ignored
+  float percentile = 5.0f;              // in percent, 0..50: the low percentile of obstacle ranges
+  int min_valid_pixels = 20;            // fewer pixels with usable depth: unknown
+  int min_obstacle_pixels = 3;          // fewer obstacle points are speckle
+  int min_floor_pixels = 3;  // fewer floor points: no evidence of free space; also the free
+                             // distance is the min_floor_pixels-th farthest floor point
+
+  std::uint8_t floor_label = 9;    // FREDSNET_SPEC.md class order
+  std::uint8_t ceiling_label = 4;  // ignored whatever its height
+};
+
+// Names the first option that is out of range.
+Status validate(const FreeSpaceOptions& options);
+
+}  // namespace panonav::nav

@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: Apache-2.0
+// The options file: every key read, degrees converted, and anything wrong refused by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "nav/free_space_config.hpp"
+
+namespace panonav {
+namespace {
+
+TEST(FreeSpaceConfig, ReadsEveryKey) {
+  const char* text =
+      "# mast camera\n"
+      "sectors = 36\n"
+      "mount_height = 1.2   # metres\n"
+      "roll_deg = 1.5\n"
+      "pitch_deg = -90\n"
+      "yaw_deg = 180\n"
+      "offset_x = 0.25\n"
+      "offset_y = -0.1\n"
+      "\n"
+      "min_obstacle_height = 0.1\n"
+      "robot_height = 1.5\n"
+      "floor_tolerance = 0.08\n"
+      "max_range = 6\n"
+      "percentile = 10\n"
+      "min_valid_pixels = 50\n"
+      "min_obstacle_pixels = 5\n"
+      "min_floor_pixels = 7\n"
+      "floor_label = 2\n"
+      "ceiling_label = 3\n";
+  auto o = nav::parse_free_space_config(text, "a.conf");
+  ASSERT_TRUE(o.is_ok()) << o.status().to_string();
+  EXPECT_EQ(o->sectors, 36);
+  EXPECT_FLOAT_EQ(o->mount_height_m, 1.2f);
+  EXPECT_NEAR(o->roll_rad, 1.5 * std::numbers::pi / 180, 1e-6);
+  EXPECT_NEAR(o->pitch_rad, -std::numbers::pi / 2, 1e-6);
+  EXPECT_NEAR(o->yaw_rad, std::numbers::pi, 1e-6);
+  EXPECT_FLOAT_EQ(o->offset_x_m, 0.25f);
+  EXPECT_FLOAT_EQ(o->offset_y_m, -0.1f);
+  EXPECT_FLOAT_EQ(o->min_obstacle_height_m, 0.1f);
+  EXPECT_FLOAT_EQ(o->robot_height_m, 1.5f);
+  EXPECT_FLOAT_EQ(o->floor_tolerance_m, 0.08f);
+  EXPECT_FLOAT_EQ(o->max_range_m, 6.0f);
+  EXPECT_FLOAT_EQ(o->percentile, 10.0f);
+  EXPECT_EQ(o->min_valid_pixels, 50);
+  EXPECT_EQ(o->min_obstacle_pixels, 5);
+  EXPECT_EQ(o->min_floor_pixels, 7);
+  EXPECT_EQ(o->floor_label, 2);
+  EXPECT_EQ(o->ceiling_label, 3);
+}
+
+TEST(FreeSpaceConfig, EmptyFileKeepsTheDefaults) {
+  auto o = nav::parse_free_space_config("# nothing\n\n", "e.conf");
+  ASSERT_TRUE(o.is_ok());
+  EXPECT_EQ(o->sectors, 72);
+}
+
+void expect_error(const std::string& text, const std::string& needle) {
+  auto o = nav::parse_free_space_config(text, "bad.conf");
+  ASSERT_FALSE(o.is_ok()) << text;
+  EXPECT_EQ(o.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(o.status().message().find(needle), std::string::npos) << o.status().message();
+}
+
+TEST(FreeSpaceConfig, RefusesBadInputNamingTheKey) {
+  expect_error("sector = 72\n", "bad.conf:1: unknown key 'sector'");
+  expect_error("\nmount_height = tall\n", "bad.conf:2: 'mount_height' needs a finite number");
+  expect_error("mount_height = 0.5m\n", "'mount_height'");
+  expect_error("max_range = nan\n", "'max_range'");
+  expect_error("sectors = 1000\n", "'sectors' needs an integer in 1..360");
+  expect_error("sectors = 7.5\n", "'sectors'");
+  expect_error("sectors = 8\nsectors = 9\n", "bad.conf:2: key 'sectors' given twice");
+  expect_error("percentile 5\n", "expected 'key = value'");
+  expect_error("percentile = 70\n", "bad.conf: percentile must be in 0..50");
+  expect_error("floor_label = 256\n", "'floor_label'");
+  expect_error("max_range =\n", "'max_range'");
+}
+
+TEST(FreeSpaceConfig, MissingFileIsNotFound) {
+  auto o = nav::read_free_space_config("/nonexistent/panonav.conf");
+  ASSERT_FALSE(o.is_ok());
+  EXPECT_EQ(o.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(o.status().message().find("/nonexistent/panonav.conf"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace panonav
