@@ -72,6 +72,10 @@ endforeach()
 
 
 add_subdirectory(platform/replay)
+add_subdirectory(firmware_if)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_subdirectory(platform/linux)
+endif()
 
 if(PANONAV_BUILD_CLI)
   include(GNUInstallDirs)

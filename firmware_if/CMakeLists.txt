@@ -1,0 +1,32 @@
+# SPDX-License-Identifier: Apache-2.0
+# The CAN protocol and its reference consumer: freestanding C99 that the motor-controller
+# firmware compiles on its own, so it builds with its own strict flags and none of ours.
+# Standalone (cmake -S firmware_if, e.g. with toolchains/arm-none-eabi-cortex-m4.cmake) it
+# builds just the library.
+cmake_minimum_required(VERSION 3.22)
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  project(panonav_firmware_if LANGUAGES C)
+endif()
+
+add_library(panonav_firmware_if STATIC panonav_can.c scan_assembler.c motor_guard.c)
+target_include_directories(panonav_firmware_if PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(panonav_firmware_if PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_compile_options(panonav_firmware_if PRIVATE -std=c99 -Wall -Wextra -Werror -pedantic
+                       -Wshadow -Wconversion -Wdouble-promotion)
+
+if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR AND PANONAV_BUILD_TESTS)
+  if(NOT CMAKE_CROSSCOMPILING)
+    find_package(GTest REQUIRED)
+  endif()
+  include(GoogleTest)
+  add_executable(firmware_if_test tests/crc8_test.cpp tests/round_trip_test.cpp
+                 tests/decoder_reject_test.cpp tests/motor_guard_test.cpp)
+  target_link_libraries(firmware_if_test PRIVATE panonav_firmware_if panonav_warnings
+                        GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(firmware_if_test PRIVATE
+    PANONAV_FIRMWARE_IF_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    PANONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(firmware_if_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
+                       PROPERTIES LABELS unit)
+endif()
