@@ -7,7 +7,7 @@ pkgs=(cmake ninja-build g++ ccache pkg-config libgtest-dev googletest libbenchma
       libpng-dev libjpeg-dev python3-torch python3-numpy)
 for arg in "$@"; do
   case "$arg" in
-    --cross) pkgs+=(g++-aarch64-linux-gnu qemu-user) ;;
+    --cross) pkgs+=(g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libnewlib-arm-none-eabi) ;;
     --fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
     *) echo "install-deps.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
