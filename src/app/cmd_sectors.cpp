@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: Apache-2.0
+// `panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json]`: the free-space scan of one
+// depth map (H x W float32 metres) and its label image (grey PNG of class ids, same size), as a
+// table or as JSON {"sectors": [{"angle_deg", "range_m", "state"}, ...]} where an unknown
+// sector's range_m is null.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/cli_args.hpp"
+#include "app/commands.hpp"
+#include "nav/free_space.hpp"
+#include "nav/free_space_config.hpp"
+#include "replay/image_file.hpp"
+#include "replay/npy_file.hpp"
+
+namespace panonav::app {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+struct Inputs {
+  int width = 0, height = 0;
+  std::vector<float> depth;
+  std::vector<std::uint8_t> labels;
+};
+
+Result<Inputs> load(const std::string& depth_path, const std::string& labels_path) {
+  PANONAV_ASSIGN_OR_RETURN(replay::NpyArray depth, replay::read_npy(depth_path));
+  if (depth.dtype != replay::NpyDtype::kFloat32 || depth.shape.size() != 2) {
+    return invalid_argument(depth_path + ": expected a 2-D float32 depth map (H x W)");
+  }
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, replay::read_image_file(labels_path));
+  Inputs in;
+  in.height = static_cast<int>(depth.shape[0]);
+  in.width = static_cast<int>(depth.shape[1]);
+  if (image.width() != in.width || image.height() != in.height) {
+    return invalid_argument(labels_path + ": label image is " + std::to_string(image.width()) +
+                            "x" + std::to_string(image.height()) + " but " + depth_path + " is " +
+                            std::to_string(in.width) + "x" + std::to_string(in.height));
+  }
+  in.depth = std::move(depth.f32);
+  in.labels.resize(in.depth.size());
+  for (int y = 0; y < in.height; ++y) {
+    const std::uint8_t* row = image.view().row(y);
+    for (int x = 0; x < in.width; ++x) {
+      const std::uint8_t* px = row + 3 * x;
+      // A colour image here is most likely the semantic visualisation, not the class ids.
+      if (px[0] != px[1] || px[1] != px[2]) {
+        return invalid_argument(labels_path + ": not a grey class-id image (pixel " +
+                                std::to_string(x) + "," + std::to_string(y) + " has colour)");
+      }
+      in.labels[static_cast<std::size_t>(y) * in.width + x] = px[0];
+    }
+  }
+  return in;
+}
+
+void print_json(const SectorScan& scan) {
+  std::printf("{\"sectors\": [");
+  for (int i = 0; i < scan.count; ++i) {
+    const Sector& s = scan.sectors[static_cast<std::size_t>(i)];
+    std::printf("%s\n  {\"angle_deg\": %.4f, \"range_m\": ", i == 0 ? "" : ",",
+                scan.centre_angle_rad(i) * kRadToDeg);
+    if (s.state == SectorState::kUnknown) {
+      std::printf("null");
+    } else {
+      std::printf("%.4f", s.range_m);
+    }
+    std::printf(", \"state\": \"%s\"}", sector_state_name(s.state));
+  }
+  std::printf("\n]}\n");
+}
+
+void print_table(const SectorScan& scan) {
+  std::printf("%-9s %-9s %s\n", "angle_deg", "range_m", "state");
+  for (int i = 0; i < scan.count; ++i) {
+    const Sector& s = scan.sectors[static_cast<std::size_t>(i)];
+    std::printf("%9.2f %9.3f %s\n", scan.centre_angle_rad(i) * kRadToDeg, s.range_m,
+                sector_state_name(s.state));
+  }
+}
+
+}  // namespace
+
+int cmd_sectors(int argc, char** argv) {
+  auto args = Args::parse(argc, argv, 2, {"config"}, {"json"});
+  if (!args) return fail(args.status());
+  if (args->positional().size() != 2) {
+    return usage("panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json]");
+  }
+  nav::FreeSpaceOptions options;
+  if (args->has("config")) {
+    auto parsed = nav::read_free_space_config(args->get("config", ""));
+    if (!parsed) return fail(parsed.status());
+    options = *parsed;
+  }
+  auto in = load(args->positional()[0], args->positional()[1]);
+  if (!in) return fail(in.status());
+  auto fs = nav::FreeSpace::create(options, in->width, in->height);
+  if (!fs) return fail(fs.status());
+  const auto w = static_cast<std::size_t>(in->width);
+  SectorScan scan;
+  const Status s = fs->compute({in->depth.data(), in->width, in->height, w},
+                               {in->labels.data(), in->width, in->height, w}, scan);
+  if (!s.is_ok()) return fail(s);
+  if (args->flag("json")) {
+    print_json(scan);
+  } else {
+    print_table(scan);
+  }
+  return 0;
+}
+
+}  // namespace panonav::app

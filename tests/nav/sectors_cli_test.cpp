@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: Apache-2.0
+// `panonav sectors` as a user runs it: a ray-cast room written as depth.npy and labels.png gives
+// the room's wall distances in the promised JSON, a config file changes the sector count, and
+// bad input gets a message naming the file or key and a non-zero exit.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "nav/room_scene.hpp"
+#include "replay/image_file.hpp"
+#include "replay/npy_file.hpp"
+
+namespace panonav {
+namespace {
+
+const std::string kBin = PANONAV_CLI_PATH;
+
+struct Outcome {
+  int code;
+  std::string out;
+};
+
+Outcome run(const std::string& args) {
+  const std::string cmd = kBin + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 512> buf;
+  while (p != nullptr && fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
+  const int status = p != nullptr ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class SectorsCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = (std::filesystem::temp_directory_path() / "panonav_sectors_cli_test").string();
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    testing::Room room;
+    room.front = 3.0;
+    room.back = 2.0;
+    room.left = 1.5;
+    room.right = 2.5;
+    const testing::Maps m = testing::render(room, testing::Pose{}, 256, 128);
+    const std::size_t shape[2] = {128, 256};
+    ASSERT_TRUE(replay::write_npy_f32(depth(), shape, m.depth).is_ok());
+    ASSERT_TRUE(replay::write_png_gray(labels(), m.label_view()).is_ok());
+  }
+  std::string depth() const { return dir_ + "/depth.npy"; }
+  std::string labels() const { return dir_ + "/labels.png"; }
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  std::string dir_;
+};
+
+std::size_t count_of(const std::string& s, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto p = s.find(needle); p != std::string::npos; p = s.find(needle, p + 1)) ++n;
+  return n;
+}
+
+TEST_F(SectorsCli, JsonHasEverySectorWithTheRoomsRanges) {
+  const std::string conf = write("p0.conf", "percentile = 0\n");
+  const Outcome r = run("sectors " + depth() + " " + labels() + " --json --config " + conf);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.rfind("{\"sectors\": [", 0), 0u) << r.out;
+  EXPECT_EQ(count_of(r.out, "\"angle_deg\""), 72u);
+  EXPECT_EQ(count_of(r.out, "\"state\": \"obstacle\""), 72u);
+  // Sector 0 faces the front wall at 3 m, sector 18 (90 degrees) the left wall at 1.5 m.
+  EXPECT_NE(r.out.find("{\"angle_deg\": 0.0000, \"range_m\": 3.00"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("{\"angle_deg\": 90.0000, \"range_m\": 1.50"), std::string::npos) << r.out;
+}
+
+TEST_F(SectorsCli, ConfigSetsTheSectorCountAndTableIsTheDefault) {
+  const std::string conf = write("eight.conf", "# coarse\nsectors = 8\n");
+  const Outcome r = run("sectors " + depth() + " " + labels() + " --config " + conf);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(count_of(r.out, "obstacle"), 8u) << r.out;
+  EXPECT_NE(r.out.find("angle_deg"), std::string::npos);
+}
+
+TEST_F(SectorsCli, BadInputIsNamed) {
+  Outcome r = run("sectors " + dir_ + "/missing.npy " + labels());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("missing.npy"), std::string::npos) << r.out;
+
+  const std::string conf = write("bad.conf", "sectors = 8\nmax_rnage = 4\n");
+  r = run("sectors " + depth() + " " + labels() + " --config " + conf);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("bad.conf:2: unknown key 'max_rnage'"), std::string::npos) << r.out;
+
+  // A label image of another size than the depth map.
+  const testing::Maps small = testing::render(testing::Room{}, testing::Pose{}, 64, 32);
+  ASSERT_TRUE(replay::write_png_gray(dir_ + "/small.png", small.label_view()).is_ok());
+  r = run("sectors " + depth() + " " + dir_ + "/small.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("small.png: label image is 64x32"), std::string::npos) << r.out;
+
+  r = run("sectors " + depth());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("usage:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace panonav
