@@ -36,6 +36,25 @@ Mat3 camera_to_robot(const FreeSpaceOptions& o) {
   return mul(rz, mul(ry, rx));
 }
 
+// atan2 to about 1e-5 rad (a minimax polynomial on [0, 1] with octant folding). std::atan2 per
+// point is most of the frame budget when the camera is off the robot's centre, and 1e-5 rad only
+// moves points lying that close to a sector edge.
+inline float fast_atan2(float y, float x) {
+  const float ax = std::fabs(x), ay = std::fabs(y);
+  const float hi = std::max(ax, ay);
+  if (hi == 0.0f) return 0.0f;
+  const float t = std::min(ax, ay) / hi;
+  const float t2 = t * t;
+  float a =
+      t *
+      (0.99997726f +
+       t2 * (-0.33262347f +
+             t2 * (0.19354346f + t2 * (-0.11643287f + t2 * (0.05265332f + t2 * -0.01172120f)))));
+  if (ay > ax) a = static_cast<float>(kPi / 2) - a;
+  if (x < 0.0f) a = static_cast<float>(kPi) - a;
+  return y < 0.0f ? -a : a;
+}
+
 std::string size_text(int w, int h) {
   return std::to_string(w) + "x" + std::to_string(h);
 }
@@ -121,6 +140,7 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
   const float tx = o.offset_x_m;
   const float ty = o.offset_y_m;
   const float inc = 1.0f / inv_increment_;
+  const auto fn_sectors = static_cast<float>(n_sectors);
 
   for (int v = 0; v < height_; ++v) {
     const float* drow = depth.row(v);
@@ -154,9 +174,12 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
         const float x = tx + d * ray_x_[p];
         const float y = ty + d * ray_y_[p];
         range = std::sqrt(x * x + y * y);
-        sector = static_cast<int>(std::floor(std::atan2(y, x) * inv_increment_ + 0.5f));
-        sector %= n_sectors;
+        // Shifted positive so truncation is floor: std::floor is a libm call without SSE4.1.
+        sector =
+            static_cast<int>(fast_atan2(y, x) * inv_increment_ + 0.5f + fn_sectors) - n_sectors;
+        // The angle is within [-pi, pi], so one wrap suffices (and avoids an integer division).
         if (sector < 0) sector += n_sectors;
+        if (sector >= n_sectors) sector -= n_sectors;
       }
       if (kind == 0 && range > o.max_range_m) continue;
       const int bucket = 2 * sector + kind;
