@@ -21,7 +21,7 @@ if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR AND PANONAV_BUILD_TEST
   endif()
   include(GoogleTest)
   add_executable(firmware_if_test tests/crc8_test.cpp tests/round_trip_test.cpp
-                 tests/decoder_reject_test.cpp tests/motor_guard_test.cpp)
+                 tests/decoder_reject_test.cpp tests/motor_guard_test.cpp tests/dbc_test.cpp)
   target_link_libraries(firmware_if_test PRIVATE panonav_firmware_if panonav_warnings
                         GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_definitions(firmware_if_test PRIVATE
