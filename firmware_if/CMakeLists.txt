@@ -8,12 +8,16 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(panonav_firmware_if LANGUAGES C)
 endif()
 
-add_library(panonav_firmware_if STATIC panonav_can.c scan_assembler.c motor_guard.c)
-target_include_directories(panonav_firmware_if PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-set_target_properties(panonav_firmware_if PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+# Objects first, so the daemon's libpanonav can carry them too; the static library is what the
+# firmware and the tests link.
+add_library(panonav_firmware_if_objects OBJECT panonav_can.c scan_assembler.c motor_guard.c)
+target_include_directories(panonav_firmware_if_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(panonav_firmware_if_objects PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                       C_EXTENSIONS OFF)
-target_compile_options(panonav_firmware_if PRIVATE -std=c99 -Wall -Wextra -Werror -pedantic
-                       -Wshadow -Wconversion -Wdouble-promotion)
+target_compile_options(panonav_firmware_if_objects PRIVATE -std=c99 -Wall -Wextra -Werror
+                       -pedantic -Wshadow -Wconversion -Wdouble-promotion)
+add_library(panonav_firmware_if STATIC $<TARGET_OBJECTS:panonav_firmware_if_objects>)
+target_include_directories(panonav_firmware_if PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR AND PANONAV_BUILD_TESTS)
   if(NOT CMAKE_CROSSCOMPILING)

@@ -10,8 +10,13 @@ else()
   set(panonav_replay_codecs image_codecs_disabled.cpp)
 endif()
 
-panonav_add_component(replay file_bytes.cpp npy_file.cpp image_file.cpp ${panonav_replay_codecs})
+panonav_add_component(replay file_bytes.cpp npy_file.cpp image_file.cpp ${panonav_replay_codecs}
+                      can_log_bus.cpp can_scan_sender.cpp)
 target_include_directories(panonav_replay PUBLIC ${PROJECT_SOURCE_DIR}/platform)
+# The CAN sender encodes with the freestanding protocol library; its objects also go into
+# libpanonav so that users of the installed library need nothing more.
+target_link_libraries(panonav_replay PUBLIC panonav_firmware_if)
+target_sources(panonav PRIVATE $<TARGET_OBJECTS:panonav_firmware_if_objects>)
 
 if(PANONAV_WITH_IMAGE_IO)
   target_link_libraries(panonav_replay PUBLIC PNG::PNG JPEG::JPEG)
