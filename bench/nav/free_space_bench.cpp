@@ -58,7 +58,7 @@ int main() {
   offset.offset_x_m = 0.15f;
   offset.offset_y_m = -0.05f;
   run("camera over robot centre", centred, 512, 256, 200);
-  run("camera offset (atan2/point)", offset, 512, 256, 200);
+  run("camera offset (sector/point)", offset, 512, 256, 200);
   run("camera over robot centre", centred, 256, 128, 200);
   run("camera over robot centre", centred, 1024, 512, 50);
   return 0;

@@ -89,6 +89,15 @@ Result<FreeSpace> FreeSpace::create(const FreeSpaceOptions& options, int width, 
   fs.bucket_pos_.resize(fs.bucket_count_.size());
   fs.valid_count_.resize(static_cast<std::size_t>(options.sectors));
 
+  // Edge i is the lower (clockwise) edge of sector i; edge n repeats edge 0.
+  fs.edge_cos_.resize(static_cast<std::size_t>(options.sectors) + 1);
+  fs.edge_sin_.resize(fs.edge_cos_.size());
+  for (int i = 0; i <= options.sectors; ++i) {
+    const double a = (i % options.sectors - 0.5) * increment;
+    fs.edge_cos_[static_cast<std::size_t>(i)] = static_cast<float>(std::cos(a));
+    fs.edge_sin_[static_cast<std::size_t>(i)] = static_cast<float>(std::sin(a));
+  }
+
   const Mat3 r = camera_to_robot(options);
   for (int v = 0; v < height; ++v) {
     // Row 0 looks up; pixel centres sit half a pixel in from the poles.
@@ -136,56 +145,89 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
   const int n_sectors = o.sectors;
   std::fill(bucket_count_.begin(), bucket_count_.end(), 0);
   std::fill(valid_count_.begin(), valid_count_.end(), 0);
+  // Everything the loop reads lives in locals: the counter increments are int stores, which
+  // the compiler must otherwise assume may change any int member and so reload them all.
   const float tz = o.mount_height_m;
   const float tx = o.offset_x_m;
   const float ty = o.offset_y_m;
-  const float inc = 1.0f / inv_increment_;
+  const float robot_h = o.robot_height_m;
+  const float min_h = o.min_obstacle_height_m;
+  const float tol = o.floor_tolerance_m;
+  const float max_r = o.max_range_m;
+  const std::uint8_t floor_label = o.floor_label;
+  const std::uint8_t ceiling_label = o.ceiling_label;
+  const bool offset = has_offset_;
+  const bool walk = n_sectors >= 3;
+  const float inv_inc = inv_increment_;
   const auto fn_sectors = static_cast<float>(n_sectors);
+  const float* rx = ray_x_.data();
+  const float* ry = ray_y_.data();
+  const float* rz = ray_z_.data();
+  const float* rh = ray_h_.data();
+  const std::uint16_t* rs = ray_sector_.data();
+  const float* ec = edge_cos_.data();
+  const float* es = edge_sin_.data();
+  std::uint16_t* tag = tag_.data();
+  float* rng = range_.data();
+  int* counts = bucket_count_.data();
+  int* valid = valid_count_.data();
+  const int w = width_;
+  const int h = height_;
 
-  for (int v = 0; v < height_; ++v) {
+  for (int v = 0; v < h; ++v) {
     const float* drow = depth.row(v);
     const std::uint8_t* lrow = labels.row(v);
-    const std::size_t base = static_cast<std::size_t>(v) * width_;
-    for (int u = 0; u < width_; ++u) {
-      const std::size_t p = base + u;
-      tag_[p] = kNoBucket;
+    const std::size_t base = static_cast<std::size_t>(v) * static_cast<std::size_t>(w);
+    for (int u = 0; u < w; ++u) {
+      const std::size_t p = base + static_cast<std::size_t>(u);
+      tag[p] = kNoBucket;
       const float d = drow[u];
       // Written so that NaN fails too.
       if (!(d > 0.0f && d < std::numeric_limits<float>::infinity())) continue;
-      ++valid_count_[ray_sector_[p]];
+      ++valid[rs[p]];
       const std::uint8_t label = lrow[u];
-      if (label == o.ceiling_label) continue;
-      const float z = tz + d * ray_z_[p];
-      if (z > o.robot_height_m) continue;
+      if (label == ceiling_label) continue;
+      const float z = tz + d * rz[p];
+      if (z > robot_h) continue;
       int kind;  // 0 obstacle, 1 floor
-      if (label == o.floor_label) {
-        kind = std::fabs(z) <= o.floor_tolerance_m ? 1 : 0;
-      } else if (z >= o.min_obstacle_height_m || z < -o.floor_tolerance_m) {
+      if (label == floor_label) {
+        kind = std::fabs(z) <= tol ? 1 : 0;
+      } else if (z >= min_h || z < -tol) {
         kind = 0;
       } else {
         continue;
       }
       float range;
-      int sector;
-      if (!has_offset_) {
-        range = d * ray_h_[p];
-        sector = ray_sector_[p];
+      int sector = rs[p];
+      if (!offset) {
+        range = d * rh[p];
       } else {
-        const float x = tx + d * ray_x_[p];
-        const float y = ty + d * ray_y_[p];
+        const float x = tx + d * rx[p];
+        const float y = ty + d * ry[p];
         range = std::sqrt(x * x + y * y);
-        // Shifted positive so truncation is floor: std::floor is a libm call without SSE4.1.
-        sector =
-            static_cast<int>(fast_atan2(y, x) * inv_increment_ + 0.5f + fn_sectors) - n_sectors;
-        // The angle is within [-pi, pi], so one wrap suffices (and avoids an integer division).
-        if (sector < 0) sector += n_sectors;
-        if (sector >= n_sectors) sector -= n_sectors;
+        if (walk) {
+          // Sector s holds the point when it is counter-clockwise of (or on) the lower edge and
+          // clockwise of the upper one. Wedges under pi end the walk within n steps; the bound
+          // keeps a point at the robot's very centre (on every edge) from looping.
+          for (int i = 0; i < n_sectors && ec[sector] * y - es[sector] * x < 0.0f; ++i) {
+            sector = sector == 0 ? n_sectors - 1 : sector - 1;
+          }
+          for (int i = 0; i < n_sectors && ec[sector + 1] * y - es[sector + 1] * x >= 0.0f; ++i) {
+            sector = sector + 1 == n_sectors ? 0 : sector + 1;
+          }
+        } else {
+          // Shifted positive so truncation is floor: std::floor is a libm call without SSE4.1.
+          sector = static_cast<int>(fast_atan2(y, x) * inv_inc + 0.5f + fn_sectors) - n_sectors;
+          // The angle is within [-pi, pi], so one wrap suffices (and no integer division).
+          if (sector < 0) sector += n_sectors;
+          if (sector >= n_sectors) sector -= n_sectors;
+        }
       }
-      if (kind == 0 && range > o.max_range_m) continue;
+      if (kind == 0 && range > max_r) continue;
       const int bucket = 2 * sector + kind;
-      tag_[p] = static_cast<std::uint16_t>(bucket);
-      range_[p] = range;
-      ++bucket_count_[bucket];
+      tag[p] = static_cast<std::uint16_t>(bucket);
+      rng[p] = range;
+      ++counts[bucket];
     }
   }
 
@@ -201,7 +243,7 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
 
   const float frac = o.percentile / 100.0f;
   out.count = n_sectors;
-  out.angle_increment_rad = inc;
+  out.angle_increment_rad = 1.0f / inv_increment_;
   int start = 0;
   for (int s = 0; s < n_sectors; ++s) {
     const int n_obs = bucket_count_[2 * s];

@@ -42,6 +42,7 @@ class FreeSpace {
   // its direction falls in.
   std::vector<float> ray_x_, ray_y_, ray_z_, ray_h_;
   std::vector<std::uint16_t> ray_sector_;
+  std::vector<float> edge_cos_, edge_sin_;  // sector edge directions, for offset cameras
 
   // Per-frame scratch, sized at create(): a counting sort of point ranges by bucket
   // (2 * sector + 0 for obstacles, + 1 for floor) so each sector's percentile is exact.

@@ -207,6 +207,33 @@ TEST(FreeSpace, YawedAndOffsetMountReportsInTheRobotFrame) {
   EXPECT_LE(scan.sectors[9].range_m, 1.5 / std::sin(deg(46.5)));
 }
 
+TEST(FreeSpace, OffsetMountWithOneOrTwoSectors) {
+  Pose pose;
+  pose.x = -0.25;
+  pose.y = 0.1;
+  const Maps m = render(asymmetric_room(), pose, kW, kH);
+  nav::FreeSpaceOptions o;
+  o.percentile = 0.0f;
+  o.offset_x_m = static_cast<float>(pose.x);
+  o.offset_y_m = static_cast<float>(pose.y);
+  // The nearest wall point of each sector is on the left wall (1.5 m from the robot's centre):
+  // straight left for one sector and both halves of two, at the 60 degree edge of sector 0 of
+  // three. Fewer than three sectors take the arctangent path, three or more the edge walk.
+  const struct {
+    int n, sector;
+    double range;
+  } cases[] = {{1, 0, 1.5}, {2, 0, 1.5}, {2, 1, 1.5}, {3, 0, 1.5 / std::sin(deg(60))}};
+  for (const auto& c : cases) {
+    o.sectors = c.n;
+    nav::FreeSpace fs = make(o);
+    const SectorScan scan = run(fs, m);
+    ASSERT_EQ(scan.count, c.n);
+    EXPECT_EQ(scan.sectors[c.sector].state, SectorState::kObstacle);
+    EXPECT_NEAR(scan.sectors[c.sector].range_m, c.range, 0.02)
+        << c.n << " sectors, sector " << c.sector;
+  }
+}
+
 TEST(FreeSpace, WallsBeyondMaxRangeLeaveFreeSpaceCappedAtMaxRange) {
   Room room;
   room.front = room.back = room.left = room.right = 10.0;
