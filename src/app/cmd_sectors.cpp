@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// `panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json]`: the free-space scan of one
-// depth map (H x W float32 metres) and its label image (grey PNG of class ids, same size), as a
-// table or as JSON {"sectors": [{"angle_deg", "range_m", "state"}, ...]} where an unknown
-// sector's range_m is null.
+// `panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]`: the
+// free-space scan of one depth map (H x W float32 metres) and its label image (grey PNG of class
+// ids, same size), as a table or as JSON {"sectors": [{"angle_deg", "range_m", "state"}, ...]}
+// where an unknown sector's range_m is null; --plot also draws it seen from above.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -12,6 +12,7 @@
 #include "app/commands.hpp"
 #include "nav/free_space.hpp"
 #include "nav/free_space_config.hpp"
+#include "nav/polar_plot.hpp"
 #include "replay/image_file.hpp"
 #include "replay/npy_file.hpp"
 
@@ -85,10 +86,10 @@ void print_table(const SectorScan& scan) {
 }  // namespace
 
 int cmd_sectors(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"config"}, {"json"});
+  auto args = Args::parse(argc, argv, 2, {"config", "plot"}, {"json"});
   if (!args) return fail(args.status());
   if (args->positional().size() != 2) {
-    return usage("panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json]");
+    return usage("panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]");
   }
   nav::FreeSpaceOptions options;
   if (args->has("config")) {
@@ -105,6 +106,15 @@ int cmd_sectors(int argc, char** argv) {
   const Status s = fs->compute({in->depth.data(), in->width, in->height, w},
                                {in->labels.data(), in->width, in->height, w}, scan);
   if (!s.is_ok()) return fail(s);
+  if (args->has("plot")) {
+    constexpr int kPlotSize = 512;
+    auto image = vision::RgbImage::create(kPlotSize, kPlotSize);
+    if (!image) return fail(image.status());
+    const Status drawn = nav::draw_polar_plot(scan, options.max_range_m, image->mutable_view());
+    if (!drawn.is_ok()) return fail(drawn);
+    const Status written = replay::write_png_rgb(args->get("plot", ""), image->view());
+    if (!written.is_ok()) return fail(written);
+  }
   if (args->flag("json")) {
     print_json(scan);
   } else {

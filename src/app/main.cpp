@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
       "panonav COMMAND ...\n"
       "  infer MODEL IMAGE --out DIR [--threads N]   depth, logits and labels of one panorama\n"
       "  bench MODEL [--threads N] [--frames K] [--json]   time, MACs and memory per layer\n"
-      "  sectors DEPTH.npy LABELS.png [--config FILE] [--json]   free-space sectors";
+      "  sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]   free space";
   if (argc < 2) return usage(kUsage);
   if (std::strcmp(argv[1], "infer") == 0) return cmd_infer(argc, argv);
   if (std::strcmp(argv[1], "bench") == 0) return cmd_bench(argc, argv);

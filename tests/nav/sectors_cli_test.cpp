@@ -88,6 +88,16 @@ TEST_F(SectorsCli, ConfigSetsTheSectorCountAndTableIsTheDefault) {
   EXPECT_NE(r.out.find("angle_deg"), std::string::npos);
 }
 
+TEST_F(SectorsCli, PlotIsWrittenAsA512SquarePng) {
+  const std::string plot = dir_ + "/plot.png";
+  const Outcome r = run("sectors " + depth() + " " + labels() + " --plot " + plot);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto image = replay::read_image_file(plot);
+  ASSERT_TRUE(image.is_ok()) << image.status().to_string();
+  EXPECT_EQ(image->width(), 512);
+  EXPECT_EQ(image->height(), 512);
+}
+
 TEST_F(SectorsCli, BadInputIsNamed) {
   Outcome r = run("sectors " + dir_ + "/missing.npy " + labels());
   EXPECT_EQ(r.code, 1);
