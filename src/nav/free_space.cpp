@@ -268,6 +268,12 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
       sec.state = SectorState::kFree;
     }
   }
+  if (o.temporal_alpha < 1.0f) {
+    apply_temporal_filter(o.temporal_alpha, previous_, out);
+    previous_.count = out.count;
+    previous_.angle_increment_rad = out.angle_increment_rad;
+    previous_.sectors = out.sectors;
+  }
   return Status::ok();
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "nav/free_space_options.hpp"
+#include "nav/temporal_filter.hpp"
 #include "panonav/sectors.hpp"
 #include "panonav/status.hpp"
 #include "vision/image.hpp"
@@ -21,9 +22,14 @@ class FreeSpace {
   static Result<FreeSpace> create(const FreeSpaceOptions& options, int width, int height);
 
   // Fills out.count, out.angle_increment_rad and out.sectors[0, count); leaves the timestamp and
-  // sequence to the caller. Maps of another size than create() was given are refused; depth
-  // that is NaN, infinite or <= 0 is not evidence of anything. Allocates nothing.
+  // sequence to the caller. With temporal_alpha < 1 the result is filtered against the previous
+  // successful compute() (nav/temporal_filter.hpp). Maps of another size than create() was given
+  // are refused; depth that is NaN, infinite or <= 0 is not evidence of anything. Allocates
+  // nothing.
   Status compute(vision::DepthView depth, vision::LabelView labels, SectorScan& out);
+
+  // Forgets the previous frame (after a gap in the stream, say), so the next scan is unfiltered.
+  void reset_history() { previous_.count = 0; }
 
   const FreeSpaceOptions& options() const { return options_; }
   int width() const { return width_; }
@@ -52,6 +58,7 @@ class FreeSpace {
   std::vector<int> bucket_count_;
   std::vector<int> bucket_pos_;
   std::vector<int> valid_count_;
+  SectorScan previous_;  // count 0: no history
 };
 
 }  // namespace panonav::nav

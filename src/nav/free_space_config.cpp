@@ -51,6 +51,7 @@ constexpr FloatKey kFloatKeys[] = {
     {"floor_tolerance", &FreeSpaceOptions::floor_tolerance_m, 1.0f},
     {"max_range", &FreeSpaceOptions::max_range_m, 1.0f},
     {"percentile", &FreeSpaceOptions::percentile, 1.0f},
+    {"temporal_alpha", &FreeSpaceOptions::temporal_alpha, 1.0f},
 };
 
 struct IntKey {

@@ -48,6 +48,9 @@ Status validate(const FreeSpaceOptions& o) {
     return invalid_argument(
         "min_valid_pixels must be >= 0, min_obstacle_pixels and min_floor_pixels >= 1");
   }
+  if (o.temporal_alpha <= 0.0f || o.temporal_alpha > 1.0f) {
+    return invalid_argument("temporal_alpha must be in (0, 1]");
+  }
   if (o.floor_label == o.ceiling_label) {
     return invalid_argument("floor_label and ceiling_label must differ");
   }

@@ -31,6 +31,10 @@ struct FreeSpaceOptions {
   int min_floor_pixels = 3;  // fewer floor points: no evidence of free space; also the free
                              // distance is the min_floor_pixels-th farthest floor point
 
+  // Across frames: a growing range moves this fraction of the way per frame (shrinking ranges
+  // and unknown are taken at once); 1 turns the filter off.
+  float temporal_alpha = 1.0f;
+
   std::uint8_t floor_label = 9;    // FREDSNET_SPEC.md class order
   std::uint8_t ceiling_label = 4;  // ignored whatever its height
 };

@@ -27,6 +27,7 @@ TEST(FreeSpaceConfig, ReadsEveryKey) {
       "floor_tolerance = 0.08\n"
       "max_range = 6\n"
       "percentile = 10\n"
+      "temporal_alpha = 0.25\n"
       "min_valid_pixels = 50\n"
       "min_obstacle_pixels = 5\n"
       "min_floor_pixels = 7\n"
@@ -46,6 +47,7 @@ TEST(FreeSpaceConfig, ReadsEveryKey) {
   EXPECT_FLOAT_EQ(o->floor_tolerance_m, 0.08f);
   EXPECT_FLOAT_EQ(o->max_range_m, 6.0f);
   EXPECT_FLOAT_EQ(o->percentile, 10.0f);
+  EXPECT_FLOAT_EQ(o->temporal_alpha, 0.25f);
   EXPECT_EQ(o->min_valid_pixels, 50);
   EXPECT_EQ(o->min_obstacle_pixels, 5);
   EXPECT_EQ(o->min_floor_pixels, 7);
@@ -77,6 +79,7 @@ TEST(FreeSpaceConfig, RefusesBadInputNamingTheKey) {
   expect_error("percentile 5\n", "expected 'key = value'");
   expect_error("percentile = 70\n", "bad.conf: percentile must be in 0..50");
   expect_error("floor_label = 256\n", "'floor_label'");
+  expect_error("temporal_alpha = 0\n", "temporal_alpha must be in (0, 1]");
   expect_error("max_range =\n", "'max_range'");
 }
 

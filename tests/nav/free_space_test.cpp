@@ -418,7 +418,8 @@ TEST(FreeSpace, BadOptionsAndSizesAreRefusedByName) {
 TEST(FreeSpace, ComputeAllocatesNothing) {
   const Maps m = render(asymmetric_room(), Pose{}, kW, kH);
   nav::FreeSpaceOptions o;
-  o.offset_x_m = 0.1f;  // the slower per-point path
+  o.offset_x_m = 0.1f;      // the slower per-point path
+  o.temporal_alpha = 0.5f;  // and the history copy
   nav::FreeSpace fs = make(o);
   SectorScan scan;
   ASSERT_TRUE(fs.compute(m.depth_view(), m.label_view(), scan).is_ok());
