@@ -68,6 +68,12 @@ endfunction()
 panonav_add_fuzzer(fuzz_safetensors fuzz_safetensors.cpp safetensors)
 panonav_add_fuzzer(fuzz_json fuzz_json.cpp json)
 
+# The CAN protocol decoder, assembler and motor guard (freestanding C from firmware_if/).
+panonav_fuzz_objects(firmware_if_objects)
+panonav_add_fuzzer(fuzz_can_decoder fuzz_can_decoder.cpp can)
+target_sources(fuzz_can_decoder PRIVATE $<TARGET_OBJECTS:fuzz_firmware_if_objects>)
+target_include_directories(fuzz_can_decoder PRIVATE ${PROJECT_SOURCE_DIR}/firmware_if)
+
 # Regenerates the committed seeds: `make_seed_corpus tests/fuzz/corpus`.
 add_executable(make_seed_corpus make_seed_corpus.cpp)
 target_include_directories(make_seed_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests)
