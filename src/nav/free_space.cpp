@@ -7,6 +7,8 @@
 #include <numbers>
 #include <string>
 
+#include "nav/footprint.hpp"
+
 namespace panonav::nav {
 namespace {
 
@@ -96,6 +98,12 @@ Result<FreeSpace> FreeSpace::create(const FreeSpaceOptions& options, int width, 
     const double a = (i % options.sectors - 0.5) * increment;
     fs.edge_cos_[static_cast<std::size_t>(i)] = static_cast<float>(std::cos(a));
     fs.edge_sin_[static_cast<std::size_t>(i)] = static_cast<float>(std::sin(a));
+  }
+
+  fs.footprint_extent_.assign(static_cast<std::size_t>(options.sectors), 0.0f);
+  for (int i = 0; i < options.sectors; ++i) {
+    fs.footprint_extent_[static_cast<std::size_t>(i)] =
+        footprint_extent(options.footprint, (i - 0.5) * increment, (i + 0.5) * increment);
   }
 
   const Mat3 r = camera_to_robot(options);
@@ -266,6 +274,13 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
       std::nth_element(flo, flo + k, flo + n_floor);
       sec.range_m = std::min(flo[k], o.max_range_m);
       sec.state = SectorState::kFree;
+    }
+  }
+  if (o.footprint.count > 0) {
+    for (int s = 0; s < n_sectors; ++s) {
+      Sector& sec = out.sectors[static_cast<std::size_t>(s)];
+      if (sec.state == SectorState::kUnknown) continue;
+      sec.range_m = std::max(0.0f, sec.range_m - footprint_extent_[static_cast<std::size_t>(s)]);
     }
   }
   if (o.temporal_alpha < 1.0f) {

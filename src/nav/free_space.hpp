@@ -49,6 +49,7 @@ class FreeSpace {
   std::vector<float> ray_x_, ray_y_, ray_z_, ray_h_;
   std::vector<std::uint16_t> ray_sector_;
   std::vector<float> edge_cos_, edge_sin_;  // sector edge directions, for offset cameras
+  std::vector<float> footprint_extent_;     // per sector, 0 without a footprint
 
   // Per-frame scratch, sized at create(): a counting sort of point ranges by bucket
   // (2 * sector + 0 for obstacles, + 1 for floor) so each sector's percentile is exact.

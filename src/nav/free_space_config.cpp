@@ -90,6 +90,27 @@ Status apply(FreeSpaceOptions& o, std::string_view key, std::string_view value,
     o.*(k.field) = i;
     return Status::ok();
   }
+  if (key == "footprint") {
+    // Vertices as "x,y" pairs separated by spaces.
+    Footprint f;
+    std::string_view rest = value;
+    while (!(rest = trim(rest)).empty()) {
+      const auto space = rest.find_first_of(" \t");
+      const std::string_view pair = rest.substr(0, space);
+      rest = space == std::string_view::npos ? std::string_view{} : rest.substr(space);
+      const auto comma = pair.find(',');
+      if (f.count == Footprint::kMaxVertices || comma == std::string_view::npos ||
+          !parse_float(pair.substr(0, comma), f.xy[static_cast<std::size_t>(f.count)][0]) ||
+          !parse_float(pair.substr(comma + 1), f.xy[static_cast<std::size_t>(f.count)][1])) {
+        return invalid_argument(
+            where + ": 'footprint' needs up to " + std::to_string(Footprint::kMaxVertices) +
+            " 'x,y' vertices separated by spaces, got '" + std::string(value) + "'");
+      }
+      ++f.count;
+    }
+    o.footprint = f;
+    return Status::ok();
+  }
   if (key == "floor_label" || key == "ceiling_label") {
     int i = 0;
     if (!parse_int(value, 0, 255, i)) {

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <string>
 
+#include "nav/footprint.hpp"
 #include "nav/free_space_options.hpp"
 #include "panonav/sectors.hpp"
 
@@ -51,6 +52,7 @@ Status validate(const FreeSpaceOptions& o) {
   if (o.temporal_alpha <= 0.0f || o.temporal_alpha > 1.0f) {
     return invalid_argument("temporal_alpha must be in (0, 1]");
   }
+  PANONAV_RETURN_IF_ERROR(validate_footprint(o.footprint));
   if (o.floor_label == o.ceiling_label) {
     return invalid_argument("floor_label and ceiling_label must differ");
   }

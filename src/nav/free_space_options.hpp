@@ -3,11 +3,20 @@
 // robot. Frames and conventions are defined in docs/SECTORS.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "panonav/status.hpp"
 
 namespace panonav::nav {
+
+// The robot's outline seen from above, in the robot frame (metres), counter-clockwise or
+// clockwise; it must contain the robot's centre and be star-shaped about it.
+struct Footprint {
+  static constexpr int kMaxVertices = 16;
+  int count = 0;  // 0: no footprint
+  std::array<std::array<float, 2>, kMaxVertices> xy{};
+};
 
 struct FreeSpaceOptions {
   int sectors = 72;  // N: sector i is centred on 360 * i / N degrees (REP 103, counter-clockwise)
@@ -34,6 +43,10 @@ struct FreeSpaceOptions {
   // Across frames: a growing range moves this fraction of the way per frame (shrinking ranges
   // and unknown are taken at once); 1 turns the filter off.
   float temporal_alpha = 1.0f;
+
+  // With a footprint, each known sector reports clearance (its range less the footprint's
+  // farthest extent within the sector, at least 0) instead of range from the centre.
+  Footprint footprint;
 
   std::uint8_t floor_label = 9;    // FREDSNET_SPEC.md class order
   std::uint8_t ceiling_label = 4;  // ignored whatever its height
