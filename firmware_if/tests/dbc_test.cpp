@@ -9,7 +9,6 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -39,37 +38,38 @@ std::map<std::string, Message> parse_dbc(const std::string& path, std::map<uint3
   EXPECT_TRUE(in) << "cannot open " << path;
   std::map<std::string, Message> out;
   std::map<uint32_t, std::string> by_id;
-  const std::regex bo(R"(^BO_ (\d+) (\w+): (\d+) \w+)");
-  const std::regex sg(
-      R"(^ SG_ (\w+) : (\d+)\|(\d+)@([01])([+-]) \(([-0-9.eE+]+),([-0-9.eE+]+)\) \[([-0-9.eE+]+)\|([-0-9.eE+]+)\])");
-  const std::regex val(R"(^VAL_ (\d+) (\w+) (.*);)");
-  const std::regex ba(R"(^BA_ "VFrameFormat" BO_ (\d+) (\d+);)");
+  // sscanf rather than std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized under ASan.
   std::string line;
   std::string current;
-  std::smatch m;
   while (std::getline(in, line)) {
-    if (std::regex_search(line, m, bo)) {
-      current = m[2];
-      out[current].id = static_cast<uint32_t>(std::stoul(m[1]));
-      out[current].dlc = std::stoi(m[3]);
-      by_id[out[current].id] = current;
-    } else if (std::regex_search(line, m, sg)) {
-      Signal s;
-      s.start = std::stoi(m[2]);
-      s.length = std::stoi(m[3]);
-      s.little_endian = m[4] == "1";
-      s.is_signed = m[5] == "-";
-      s.factor = std::stod(m[6]);
-      s.max = std::stod(m[9]);
-      out[current].signals[m[1]] = s;
-    } else if (std::regex_search(line, m, val)) {
-      std::istringstream vs(m[3].str());
+    char name[64];
+    unsigned id = 0;
+    int a = 0, b = 0, n = 0;
+    char endian = 0, sign = 0;
+    double factor = 0, offset = 0, lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "BO_ %u %63[^:]: %d", &id, name, &a) == 3) {
+      current = name;
+      out[current].id = id;
+      out[current].dlc = a;
+      by_id[id] = current;
+    } else if (std::sscanf(line.c_str(), " SG_ %63s : %d|%d@%c%c (%lf,%lf) [%lf|%lf]", name, &a, &b,
+                           &endian, &sign, &factor, &offset, &lo, &hi) == 9) {
+      Signal sg;
+      sg.start = a;
+      sg.length = b;
+      sg.little_endian = endian == '1';
+      sg.is_signed = sign == '-';
+      sg.factor = factor;
+      sg.max = hi;
+      out[current].signals[name] = sg;
+    } else if (std::sscanf(line.c_str(), "VAL_ %u %63s %n", &id, name, &n) == 2 && n > 0) {
+      std::istringstream vs(line.substr(static_cast<size_t>(n)));
       int v;
-      std::string name;
-      auto& table = out[by_id[static_cast<uint32_t>(std::stoul(m[1]))]].values[m[2]];
-      while (vs >> v >> std::quoted(name)) table[v] = name;
-    } else if (std::regex_search(line, m, ba)) {
-      (*fmt)[static_cast<uint32_t>(std::stoul(m[1]))] = std::stoi(m[2]);
+      std::string label;
+      auto& table = out[by_id[id]].values[name];
+      while (vs >> v >> std::quoted(label)) table[v] = label;
+    } else if (std::sscanf(line.c_str(), "BA_ \"VFrameFormat\" BO_ %u %d;", &id, &a) == 2) {
+      (*fmt)[id] = a;
     }
   }
   return out;
@@ -227,12 +227,13 @@ namespace {
 TEST(ProtocolDoc, WorkedExampleIsWhatTheEncoderSends) {
   std::ifstream in(std::string(PANONAV_SOURCE_DIR) + "/docs/PROTOCOL.md");
   ASSERT_TRUE(in);
-  const std::regex line_re(R"(^\(\d+\.\d{6}\) can0 ([0-9A-F]{3})#([0-9A-F]+)$)");
   std::vector<std::string> doc;
   std::string line;
-  std::smatch m;
+  const std::string marker = ") can0 ";
   while (std::getline(in, line)) {
-    if (std::regex_match(line, m, line_re)) doc.push_back(m[1].str() + "#" + m[2].str());
+    const size_t p = line.find(marker);
+    if (line.rfind("(", 0) == 0 && p != std::string::npos)
+      doc.push_back(line.substr(p + marker.size()));
   }
   panonav_can_tx tx;
   panonav_can_tx_init(&tx, PANONAV_CAN_DEFAULT_BASE_ID);
