@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <numbers>
 #include <string>
 
@@ -38,9 +39,9 @@ Mat3 camera_to_robot(const FreeSpaceOptions& o) {
   return mul(rz, mul(ry, rx));
 }
 
-// atan2 to about 1e-5 rad (a minimax polynomial on [0, 1] with octant folding). std::atan2 per
-// point is most of the frame budget when the camera is off the robot's centre, and 1e-5 rad only
-// moves points lying that close to a sector edge.
+// atan2 to about 1e-5 rad (a minimax polynomial on [0, 1] with octant folding), for the one and
+// two sector scans whose wedges are too wide for the edge walk; std::atan2 per point would cost
+// about a millisecond a frame, and 1e-5 rad only moves points lying that close to an edge.
 inline float fast_atan2(float y, float x) {
   const float ax = std::fabs(x), ay = std::fabs(y);
   const float hi = std::max(ax, ay);
@@ -79,28 +80,34 @@ Result<FreeSpace> FreeSpace::create(const FreeSpaceOptions& options, int width, 
   fs.inv_increment_ = static_cast<float>(1.0 / increment);
 
   const auto n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  fs.ray_x_.resize(n);
-  fs.ray_y_.resize(n);
-  fs.ray_z_.resize(n);
-  fs.ray_h_.resize(n);
-  fs.ray_sector_.resize(n);
-  fs.tag_.resize(n);
-  fs.range_.resize(n);
-  fs.sorted_.resize(n);
-  fs.bucket_count_.resize(2 * static_cast<std::size_t>(options.sectors));
-  fs.bucket_pos_.resize(fs.bucket_count_.size());
-  fs.valid_count_.resize(static_cast<std::size_t>(options.sectors));
+  // The one place that allocates; running out of memory is reported, not thrown.
+  try {
+    fs.ray_x_.resize(n);
+    fs.ray_y_.resize(n);
+    fs.ray_z_.resize(n);
+    fs.ray_h_.resize(n);
+    fs.ray_sector_.resize(n);
+    fs.tag_.resize(n);
+    fs.range_.resize(n);
+    fs.sorted_.resize(n);
+    fs.bucket_count_.resize(2 * static_cast<std::size_t>(options.sectors));
+    fs.bucket_pos_.resize(fs.bucket_count_.size());
+    fs.valid_count_.resize(static_cast<std::size_t>(options.sectors));
+    fs.edge_cos_.resize(static_cast<std::size_t>(options.sectors) + 1);
+    fs.edge_sin_.resize(fs.edge_cos_.size());
+    fs.footprint_extent_.assign(static_cast<std::size_t>(options.sectors), 0.0f);
+  } catch (const std::bad_alloc&) {
+    return resource_exhausted("free space: no memory for the tables of a " +
+                              size_text(width, height) + " map");
+  }
 
   // Edge i is the lower (clockwise) edge of sector i; edge n repeats edge 0.
-  fs.edge_cos_.resize(static_cast<std::size_t>(options.sectors) + 1);
-  fs.edge_sin_.resize(fs.edge_cos_.size());
   for (int i = 0; i <= options.sectors; ++i) {
     const double a = (i % options.sectors - 0.5) * increment;
     fs.edge_cos_[static_cast<std::size_t>(i)] = static_cast<float>(std::cos(a));
     fs.edge_sin_[static_cast<std::size_t>(i)] = static_cast<float>(std::sin(a));
   }
 
-  fs.footprint_extent_.assign(static_cast<std::size_t>(options.sectors), 0.0f);
   for (int i = 0; i < options.sectors; ++i) {
     fs.footprint_extent_[static_cast<std::size_t>(i)] =
         footprint_extent(options.footprint, (i - 0.5) * increment, (i + 0.5) * increment);
