@@ -39,7 +39,9 @@ Outcome run(const std::string& args) {
 class SectorsCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = (std::filesystem::temp_directory_path() / "panonav_sectors_cli_test").string();
+    // One folder per test: ctest runs them in parallel.
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = (std::filesystem::temp_directory_path() / ("panonav_sectors_cli_test_" + test)).string();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     testing::Room room;
