@@ -41,12 +41,24 @@ int run(const std::string& cmd) {
   return std::system((cmd + " >/dev/null 2>&1").c_str());
 }
 
+// Runs `cmd` and returns its exit status, with what it printed in *output.
+int run_capture(const std::string& cmd, std::string* output) {
+  std::FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return -1;
+  char buf[256];
+  while (std::fgets(buf, sizeof(buf), p) != nullptr) *output += buf;
+  const int rc = ::pclose(p);
+  while (!output->empty() && output->back() == '\n') output->pop_back();
+  return rc;
+}
+
 // Empty when vcan0 is up and CAN FD capable; otherwise why not.
 std::string setup_vcan() {
+  std::string said;
   if (if_nametoindex(kIface) == 0 &&
-      run(std::string("ip link add dev ") + kIface + " type vcan") != 0) {
-    return "'ip link add dev vcan0 type vcan' failed: this kernel has no vcan module or the test "
-           "lacks CAP_NET_ADMIN";
+      run_capture(std::string("ip link add dev ") + kIface + " type vcan", &said) != 0) {
+    return "'ip link add dev vcan0 type vcan' failed (" + said +
+           "): this kernel has no vcan module or the test lacks CAP_NET_ADMIN";
   }
   if (run(std::string("ip link set ") + kIface + " mtu 72") != 0 ||
       run(std::string("ip link set ") + kIface + " up") != 0) {
