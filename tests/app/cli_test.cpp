@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/npy.hpp"
+#include "common/run_command.hpp"
 #include "replay/image_file.hpp"
 #include "vision/colormap.hpp"
 
@@ -22,20 +23,10 @@ const std::string kBin = PANONAV_CLI_PATH;
 const std::string kModel = std::string(PANONAV_FIXTURE_DIR) + "/parity/tiny18/model.safetensors";
 const std::string kImage = std::string(PANONAV_SOURCE_DIR) + "/data/room1.png";
 
-struct Outcome {
-  int code;
-  std::string out;
-};
+using Outcome = testing::CommandOutcome;
 
-// Runs a command line, capturing stdout and stderr together.
 Outcome run(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf;
-  while (p != nullptr && fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int status = p != nullptr ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return testing::run_command(kBin + " " + args);
 }
 
 std::string temp_dir(const std::string& name) {

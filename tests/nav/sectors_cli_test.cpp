@@ -12,6 +12,7 @@
 #include <fstream>
 #include <string>
 
+#include "common/run_command.hpp"
 #include "nav/room_scene.hpp"
 #include "replay/image_file.hpp"
 #include "replay/npy_file.hpp"
@@ -21,19 +22,10 @@ namespace {
 
 const std::string kBin = PANONAV_CLI_PATH;
 
-struct Outcome {
-  int code;
-  std::string out;
-};
+using Outcome = testing::CommandOutcome;
 
 Outcome run(const std::string& args) {
-  const std::string cmd = kBin + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf;
-  while (p != nullptr && fgets(buf.data(), buf.size(), p) != nullptr) out += buf.data();
-  const int status = p != nullptr ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return testing::run_command(kBin + " " + args);
 }
 
 class SectorsCli : public ::testing::Test {
