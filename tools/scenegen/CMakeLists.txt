@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: Apache-2.0
+# panonav-scenegen: synthetic panoramas with exact ground truth. The logic is a library so that
+# tests/scenegen links it; only built with PANONAV_WITH_IMAGE_IO (it writes PNG).
+find_package(PNG REQUIRED)
+add_library(panonav_scenegen_lib STATIC scene.cpp scene_generator.cpp ray_caster.cpp
+            sector_truth.cpp depth_png.cpp scene_json.cpp scene_writer.cpp cli_args.cpp)
+target_include_directories(panonav_scenegen_lib
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
+         ${PROJECT_SOURCE_DIR}/platform)
+target_link_libraries(panonav_scenegen_lib PRIVATE panonav_warnings PUBLIC panonav PNG::PNG)
+
+add_executable(panonav_scenegen main.cpp)
+set_target_properties(panonav_scenegen PROPERTIES OUTPUT_NAME panonav-scenegen)
+target_link_libraries(panonav_scenegen PRIVATE panonav_scenegen_lib panonav PNG::PNG
+                      panonav_warnings)
