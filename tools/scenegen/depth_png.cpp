@@ -30,6 +30,8 @@ Status write_depth_png16(const std::string& path, const std::vector<float>& dept
   image.width = static_cast<png_uint_32>(width);
   image.height = static_cast<png_uint_32>(height);
   image.format = PNG_FORMAT_LINEAR_Y;
+  // Data sets are written in bulk: speed over the last few per cent of file size.
+  image.flags = PNG_IMAGE_FLAG_FAST;
   const std::string tmp = path + ".tmp";
   if (png_image_write_to_file(&image, tmp.c_str(), 0, units.data(), 0, nullptr) == 0) {
     const std::string why = image.message;
