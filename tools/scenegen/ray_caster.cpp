@@ -73,7 +73,7 @@ void hit_room(const Scene& s, const double o[3], const double d[3], Hit& h) {
   }
 }
 
-void hit_box(const Box& box, const double o[3], const double d[3], Hit& h) {
+void hit_box(const Box& box, const double o[3], const double d[3], const double inv_d[3], Hit& h) {
   double t0 = -kInf, t1 = kInf;
   int axis = -1;
   double sign = 0.0;
@@ -82,8 +82,7 @@ void hit_box(const Box& box, const double o[3], const double d[3], Hit& h) {
       if (o[k] < box.lo[k] || o[k] > box.hi[k]) return;
       continue;
     }
-    const double inv = 1.0 / d[k];
-    double a = (box.lo[k] - o[k]) * inv, b = (box.hi[k] - o[k]) * inv;
+    double a = (box.lo[k] - o[k]) * inv_d[k], b = (box.hi[k] - o[k]) * inv_d[k];
     double face = -1.0;  // entering through the low face: its normal points down the axis
     if (a > b) {
       std::swap(a, b);
@@ -143,7 +142,9 @@ void hit_cylinder(const Cylinder& c, const double o[3], const double d[3], Hit& 
 Hit first_hit(const Scene& s, const double o[3], const double d[3]) {
   Hit h;
   hit_room(s, o, d, h);
-  for (const Box& b : s.boxes) hit_box(b, o, d, h);
+  // One division per axis per ray instead of per box: boxes are most of the primitives.
+  const double inv_d[3] = {1.0 / d[0], 1.0 / d[1], 1.0 / d[2]};
+  for (const Box& b : s.boxes) hit_box(b, o, d, inv_d, h);
   for (const Cylinder& c : s.cylinders) hit_cylinder(c, o, d, h);
   return h;
 }
@@ -188,6 +189,24 @@ double texture_factor(const Material& m, const double p[3], const double n[3]) {
   return 1.0;
 }
 
+// Linear [0, 1] to 8 bits with gamma ~2, by table, which saves three square roots per pixel.
+class GammaTable {
+ public:
+  static constexpr int kSteps = 4096;
+  GammaTable() {
+    for (int i = 0; i <= kSteps; ++i) {
+      table_[i] = static_cast<std::uint8_t>(std::lround(std::sqrt(double(i) / kSteps) * 255.0));
+    }
+  }
+  std::uint8_t operator()(double linear) const {
+    const double x = std::clamp(linear, 0.0, 1.0) * kSteps;
+    return table_[static_cast<int>(x + 0.5)];
+  }
+
+ private:
+  std::uint8_t table_[kSteps + 1];
+};
+
 void shade(const Scene& s, const Hit& h, const double o[3], const double d[3], std::uint8_t* rgb) {
   if (h.material == nullptr) {
     rgb[0] = rgb[1] = rgb[2] = 0;
@@ -202,10 +221,8 @@ void shade(const Scene& s, const Hit& h, const double o[3], const double d[3], s
   // No shadows: a soft ambient term keeps surfaces facing away from the light readable.
   const double light = 0.35 + 0.9 * lambert / (1.0 + 0.08 * dist2);
   const double f = light * texture_factor(*h.material, p, h.normal);
-  for (int c = 0; c < 3; ++c) {
-    const double linear = std::clamp(h.material->colour[c] * f, 0.0, 1.0);
-    rgb[c] = static_cast<std::uint8_t>(std::lround(std::sqrt(linear) * 255.0));  // ~gamma 2
-  }
+  static const GammaTable gamma;
+  for (int c = 0; c < 3; ++c) rgb[c] = gamma(h.material->colour[c] * f);
 }
 
 void rotation(const Camera& c, double r[3][3]) {
