@@ -32,6 +32,17 @@ SectorScan free_space_of(const Scene& s, const Panorama& p) {
   return scan;
 }
 
+// The JSON's sectors are written with SectorTruthOptions' defaults: they must stay those of the
+// navigation code, or the ground truth would describe another robot.
+TEST(FreeSpaceAgreement, DefaultsAreTheNavigationDefaults) {
+  const SectorTruthOptions t;
+  const nav::FreeSpaceOptions n;
+  EXPECT_EQ(t.sectors, n.sectors);
+  EXPECT_FLOAT_EQ(static_cast<float>(t.min_obstacle_height_m), n.min_obstacle_height_m);
+  EXPECT_FLOAT_EQ(static_cast<float>(t.robot_height_m), n.robot_height_m);
+  EXPECT_FLOAT_EQ(static_cast<float>(t.max_range_m), n.max_range_m);
+}
+
 TEST(FreeSpaceAgreement, EmptyRoomWallsAtTheExactDistances) {
   Camera cam;
   cam.position = {3.0, 2.0, 0.6};
