@@ -48,6 +48,42 @@ TEST(SceneGenerator, CameraInsideTheRoomAtRobotHeightWithSmallTilt) {
   }
 }
 
+TEST(SceneGenerator, PatchesFitTheirWallsAndObjectsTheRoom) {
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    const Scene s = generate_scene(seed);
+    const int n = static_cast<int>(s.outline.size());
+    for (const WallPatch& p : s.patches) {
+      ASSERT_GE(p.wall, 0);
+      ASSERT_LT(p.wall, n);
+      const Vec2 a = s.outline[p.wall], b = s.outline[(p.wall + 1) % n];
+      EXPECT_GE(p.s0, 0.0);
+      EXPECT_LT(p.s0, p.s1);
+      EXPECT_LE(p.s1, std::hypot(b.x - a.x, b.y - a.y)) << seed;
+      EXPECT_GE(p.z0, 0.0);
+      EXPECT_LT(p.z0, p.z1);
+      EXPECT_LE(p.z1, s.ceiling_height) << seed;
+      for (const WallPatch& q : s.patches) {
+        if (&q == &p || q.wall != p.wall) continue;
+        EXPECT_TRUE(p.s1 <= q.s0 || q.s1 <= p.s0) << seed << " wall " << p.wall;
+      }
+    }
+    // Beams run wall to wall, so their ends touch the outline; everything else stands inside.
+    for (const Box& b : s.boxes) {
+      if (b.label == kBeam) continue;
+      for (double x : {b.lo[0], b.hi[0]}) {
+        for (double y : {b.lo[1], b.hi[1]}) {
+          EXPECT_TRUE(inside_outline(s.outline, x, y)) << seed << " label " << int(b.label);
+        }
+      }
+      EXPECT_LE(b.hi[2], s.ceiling_height + 1e-12);
+    }
+    for (const Cylinder& c : s.cylinders) {
+      EXPECT_TRUE(inside_outline(s.outline, c.cx, c.cy)) << seed;
+      EXPECT_LE(c.z1, s.ceiling_height + 1e-12);
+    }
+  }
+}
+
 TEST(SceneGenerator, EveryPixelHitsSomethingInAClosedRoom) {
   for (std::uint64_t seed = 100; seed < 105; ++seed) {
     const Panorama p = render(generate_scene(seed), 128, 64);
