@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "base/aligned_buffer.hpp"
 #include "kernels/conv2d.hpp"
 #include "kernels/pointwise.hpp"
 
@@ -46,13 +45,13 @@ enum class OpKind : std::uint8_t {
 };
 const char* op_kind_name(OpKind k);
 
-// A convolution with BN folded in, weights in the reference OHWI layout until packed.
+// A convolution with BN folded in, weights in the reference OHWI layout until ConvRunner
+// packs them (and releases these).
 struct ConvLayer {
   kernels::Conv2dShape shape;
   kernels::Activation activation = kernels::Activation::kNone;
   kernels::ResidualMode residual_mode = kernels::ResidualMode::kNone;
   std::vector<float> weights, bias, slopes;
-  AlignedBuffer packed;  // ISA-specific packed weights, when a fast path is used
   kernels::Conv2dParams params() const;
 };
 
