@@ -53,6 +53,19 @@ class Builder {
     return TensorRef{static_cast<int>(g_.tensors.size() - 1), 0, c};
   }
 
+  // An operator without weights; conv and resize carry more and are built by their helpers.
+  void push_op(OpKind kind, std::string name, TensorRef in, TensorRef out, TensorRef in2 = {},
+               int fft_plan = -1) {
+    Op op;
+    op.kind = kind;
+    op.name = std::move(name);
+    op.in = in;
+    op.in2 = in2;
+    op.out = out;
+    op.fft_plan = fft_plan;
+    g_.ops.push_back(std::move(op));
+  }
+
   static TensorRef slice(TensorRef r, int offset, int count) {
     return TensorRef{r.tensor, r.c_offset + offset, count};
   }
@@ -189,34 +202,16 @@ Status Builder::spectra(const std::string& f, TensorRef glo, TensorRef out) {
     plan = static_cast<int>(g_.fft_shapes.size() - 1);
   }
   TensorRef spec = new_tensor(s + ".spectrum", dg.h, wf2, m);
-  Op fwd;
-  fwd.kind = OpKind::kFftForward;
-  fwd.name = s + ".rfft2";
-  fwd.in = a;
-  fwd.out = spec;
-  fwd.fft_plan = plan;
-  g_.ops.push_back(fwd);
+  push_op(OpKind::kFftForward, s + ".rfft2", a, spec, {}, plan);
 
   TensorRef mid = new_tensor(s + ".mid", dg.h, wf2, m);
   PANONAV_RETURN_IF_ERROR(conv(s + ".midConv", s + ".midConv.0.weight", s + ".midConv.0.bias",
                                s + ".midConv.1", s + ".AF2.weight", spec, mid, 1, 1, Padding::kZero,
                                Act::kPrelu));
   TensorRef r = new_tensor(s + ".irfft", dg.h, dg.w, m);
-  Op inv;
-  inv.kind = OpKind::kFftInverse;
-  inv.name = s + ".irfft2";
-  inv.in = mid;
-  inv.out = r;
-  inv.fft_plan = plan;
-  g_.ops.push_back(inv);
+  push_op(OpKind::kFftInverse, s + ".irfft2", mid, r, {}, plan);
 
-  Op add;
-  add.kind = OpKind::kAdd;
-  add.name = s + ".add";
-  add.in = r;
-  add.in2 = a;
-  add.out = r;
-  g_.ops.push_back(add);
+  push_op(OpKind::kAdd, s + ".add", r, r, a);
 
   // outConv, scaled by FastFC's bnaf2, accumulated onto conv_lg's result.
   const auto n = static_cast<std::size_t>(h) * m;
@@ -367,12 +362,7 @@ Result<std::array<TensorRef, 4>> Builder::backbone(TensorRef x) {
   PANONAV_RETURN_IF_ERROR(conv(p + "conv1", p + "conv1.weight", "", p + "bn1", "", x, stem, 7, 2,
                                Padding::kZero, Act::kRelu));
   TensorRef pooled = new_tensor(p + "maxpool", dx.h / 4, dx.w / 4, cfg_.stem_width);
-  Op pool;
-  pool.kind = OpKind::kMaxPool;
-  pool.name = p + "maxpool";
-  pool.in = stem;
-  pool.out = pooled;
-  g_.ops.push_back(pool);
+  push_op(OpKind::kMaxPool, p + "maxpool", stem, pooled);
 
   static constexpr int kBlocks18[4] = {2, 2, 2, 2};
   static constexpr int kBlocks34[4] = {3, 4, 6, 3};
@@ -395,11 +385,7 @@ Result<Graph> Builder::build() {
   const int H = cfg_.input_h;
   const int W = cfg_.input_w;
   TensorRef x = new_tensor("input", H, W, 3);
-  Op norm;
-  norm.kind = OpKind::kNormalize;
-  norm.name = "normalize";
-  norm.out = x;
-  g_.ops.push_back(norm);
+  push_op(OpKind::kNormalize, "normalize", {}, x);
 
   PANONAV_ASSIGN_OR_RETURN(auto feats, backbone(x));
   Epilogue add1;
@@ -481,12 +467,7 @@ Result<Graph> Builder::build() {
   PANONAV_ASSIGN_OR_RETURN(TensorRef depth,
                            circ_conv("DepthEstimator.outDepthConv", dsum, 1, 3, false, Act::kRelu));
   TensorRef labels = new_tensor("labels", H, W, 1, DataType::kU8);
-  Op am;
-  am.kind = OpKind::kArgmax;
-  am.name = "argmax";
-  am.in = logits;
-  am.out = labels;
-  g_.ops.push_back(am);
+  push_op(OpKind::kArgmax, "argmax", logits, labels);
 
   g_.depth = depth.tensor;
   g_.logits = logits.tensor;
