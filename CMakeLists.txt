@@ -64,7 +64,7 @@ function(panonav_add_component name)
 endfunction()
 
 # Each folder declares its component.
-foreach(dir base kernels fft model nn vision nav)
+foreach(dir base kernels fft model nn vision nav eval)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${dir}/CMakeLists.txt)
     add_subdirectory(src/${dir})
   endif()
