@@ -2,6 +2,7 @@
 #include "panonav/pixel_format.hpp"
 
 #include <cstring>
+#include <initializer_list>
 
 namespace panonav {
 
