@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: Apache-2.0
+// MJPEG camera frames -> 8-bit RGB through libjpeg-turbo's libjpeg API, with every buffer the
+// decoder needs allocated by create(): the decompressor is made once and reused, its memory
+// manager serves requests from a preallocated arena (jpeg_arena_memory.hpp), its error manager
+// turns libjpeg's fatal errors into a Status for the frame, and the frame is read from memory by
+// our own source manager. A corrupt, truncated or wrongly sized frame fails alone; the next
+// frame decodes normally.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "panonav/status.hpp"
+#include "vision/image.hpp"
+
+namespace panonav::vision {
+
+namespace detail {
+struct MjpegState;  // the libjpeg objects, defined where libjpeg is included
+}
+
+struct MjpegDecoderOptions {
+  int width = 0;  // every frame must have exactly this size
+  int height = 0;
+  // Also size the arena for progressive (and other multi-scan) JPEG, which keeps all of its
+  // DCT coefficients for the whole image: about 6 bytes per pixel more. Cameras send baseline
+  // JPEG, so this is off by default; a multi-scan frame then fails with ResourceExhausted.
+  bool allow_progressive = false;
+};
+
+class MjpegDecoder {
+ public:
+  MjpegDecoder();
+  ~MjpegDecoder();
+  MjpegDecoder(MjpegDecoder&&) noexcept;
+  MjpegDecoder& operator=(MjpegDecoder&&) noexcept;
+
+  // False when this build has no libjpeg (PANONAV_WITH_IMAGE_IO=OFF); create() then fails.
+  static bool available();
+
+  static Result<MjpegDecoder> create(const MjpegDecoderOptions& options);
+
+  // Bytes of the arena create() allocates for `options` (reported in the docs and benchmark).
+  static std::size_t arena_bytes(const MjpegDecoderOptions& options);
+
+  // Decodes one JPEG into `dst` (options' size, row stride >= width * 3). Grayscale JPEGs come
+  // out as R = G = B. Errors: DataLoss for corrupt or truncated data, InvalidArgument for a
+  // frame of another size, Unsupported for CMYK, ResourceExhausted when the arena is too small.
+  // Allocates nothing when it succeeds; a failure allocates only its message.
+  Status decode(const std::uint8_t* data, std::size_t bytes, MutableImageView dst);
+
+ private:
+  std::unique_ptr<detail::MjpegState> state_;
+};
+
+}  // namespace panonav::vision

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: Apache-2.0
+// YUV -> 8-bit RGB for the camera formats (YUYV 4:2:2, NV12 4:2:0), one row at a time, in exact
+// integer arithmetic so that every ISA and the Python fixture tool give the same bytes.
+//
+// BT.601 (Kr = 0.299, Kb = 0.114), the matrix UVC webcams and most V4L2 drivers use. With
+// Y' = Y - y_offset, U' = U - 128, V' = V - 128 and coefficients in Q14 (value * 2^14, rounded):
+//   R = clamp((y_scale * Y' + r_v * V'              + 8192) >> 14, 0, 255)
+//   G = clamp((y_scale * Y' - g_u * U' - g_v * V'  + 8192) >> 14, 0, 255)
+//   B = clamp((y_scale * Y' + b_u * U'              + 8192) >> 14, 0, 255)
+// (>> is the arithmetic shift, i.e. floor division; +8192 makes it round half up.)
+//   limited range ("studio swing", Y 16..235, UV 16..240, the UVC default):
+//     y_offset 16, y_scale 19077 (255/219), r_v 26149 (1.402 * 255/224), g_u 6419
+//     (0.344136 * 255/224), g_v 13320 (0.714136 * 255/224), b_u 33050 (1.772 * 255/224)
+//   full range (JFIF, Y and UV 0..255):
+//     y_offset 0, y_scale 16384 (1), r_v 22970 (1.402), g_u 5638 (0.344136), g_v 11700
+//     (0.714136), b_u 29032 (1.772)
+// Chroma is replicated, not interpolated: both pixels of a YUYV pair, and the 2 x 2 pixels of an
+// NV12 block, use the same U and V (the siting-agnostic choice; any chroma filter would blur
+// colour edges without adding detail the network can use).
+#pragma once
+
+#include <cstdint>
+
+namespace panonav::vision {
+
+enum class YuvRange : std::uint8_t { kLimited, kFull };
+
+const char* yuv_range_name(YuvRange range);
+
+struct YuvCoefficients {
+  std::int32_t y_offset;
+  std::int32_t y_scale, r_v, g_u, g_v, b_u;  // Q14
+};
+
+inline constexpr int kYuvFractionBits = 14;
+
+YuvCoefficients yuv_coefficients(YuvRange range);
+
+// One row of `width` pixels (even) from YUYV bytes (Y0 U Y1 V per pixel pair) to RGB.
+void yuyv_row_to_rgb(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
+                     std::uint8_t* rgb);
+
+// One row of `width` pixels (even) from an NV12 luma row and the interleaved U V row that covers
+// it (row y / 2 of the chroma plane) to RGB.
+void nv12_row_to_rgb(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
+                     const YuvCoefficients& c, std::uint8_t* rgb);
+
+}  // namespace panonav::vision
