@@ -10,6 +10,11 @@ else()
   set(panonav_replay_codecs image_codecs_disabled.cpp)
 endif()
 
+# Raw recordings and their replay need nothing but base, so they are a component of their own.
+panonav_add_component(camera_replay recording_format.cpp recording_writer.cpp
+                      recording_camera.cpp replay_pacer.cpp)
+target_include_directories(panonav_camera_replay PUBLIC ${PROJECT_SOURCE_DIR}/platform)
+
 panonav_add_component(replay file_bytes.cpp npy_file.cpp image_file.cpp ${panonav_replay_codecs}
                       can_log_bus.cpp can_scan_sender.cpp)
 target_include_directories(panonav_replay PUBLIC ${PROJECT_SOURCE_DIR}/platform)

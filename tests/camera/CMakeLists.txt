@@ -6,3 +6,7 @@ if(TARGET panonav_linux)
                    ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
                    LINK panonav_linux panonav_base)
 endif()
+
+panonav_add_test(recording_test recording_test.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+                 LINK panonav_camera_replay panonav_base)

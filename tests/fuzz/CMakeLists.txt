@@ -40,10 +40,15 @@ panonav_fuzz_objects(model)
 set(PANONAV_FUZZ_RUNS 20000 CACHE STRING "libFuzzer -runs for each fuzz test")
 set(PANONAV_FUZZ_SECONDS 60 CACHE STRING "libFuzzer -max_total_time for each fuzz test")
 
-# panonav_add_fuzzer(NAME SOURCE CORPUS): the target, and a CTest test (label "fuzz") that
-# runs it for a bounded time from the committed seeds. New inputs go to a scratch corpus in
-# the build tree, never into the source tree; crashes are written next to it.
+# panonav_add_fuzzer(NAME SOURCE CORPUS [DICT]): the target, and a CTest test (label "fuzz")
+# that runs it for a bounded time from the committed seeds, with the libFuzzer dictionary DICT
+# (default safetensors.dict). New inputs go to a scratch corpus in the build tree, never into
+# the source tree; crashes are written next to it.
 function(panonav_add_fuzzer name source corpus)
+  set(dict safetensors.dict)
+  if(ARGC GREATER 3)
+    set(dict ${ARGV3})
+  endif()
   add_executable(${name} ${source} $<TARGET_OBJECTS:fuzz_model> $<TARGET_OBJECTS:fuzz_base>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include
                              ${PROJECT_SOURCE_DIR}/src)
@@ -56,7 +61,7 @@ function(panonav_add_fuzzer name source corpus)
   add_test(NAME ${name}
     COMMAND ${name} -runs=${PANONAV_FUZZ_RUNS} -max_total_time=${PANONAV_FUZZ_SECONDS}
             -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-            -dict=${CMAKE_CURRENT_SOURCE_DIR}/safetensors.dict
+            -dict=${CMAKE_CURRENT_SOURCE_DIR}/${dict}
             -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${name}-
             ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -78,3 +83,15 @@ target_include_directories(fuzz_can_decoder PRIVATE ${PROJECT_SOURCE_DIR}/firmwa
 add_executable(make_seed_corpus make_seed_corpus.cpp)
 target_include_directories(make_seed_corpus PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(make_seed_corpus PRIVATE panonav_model panonav_base panonav_warnings)
+
+# The raw camera recording parser (platform/replay/recording_format.cpp).
+panonav_fuzz_objects(camera_replay)
+target_include_directories(fuzz_camera_replay PUBLIC ${PROJECT_SOURCE_DIR}/platform)
+panonav_add_fuzzer(fuzz_recording fuzz_recording.cpp recording recording.dict)
+target_sources(fuzz_recording PRIVATE $<TARGET_OBJECTS:fuzz_camera_replay>)
+target_include_directories(fuzz_recording PRIVATE ${PROJECT_SOURCE_DIR}/platform)
+
+# Regenerates the recording seeds: `make_recording_seeds tests/fuzz/corpus`.
+add_executable(make_recording_seeds make_recording_seeds.cpp)
+target_link_libraries(make_recording_seeds PRIVATE panonav_camera_replay panonav_base
+                      panonav_warnings)
