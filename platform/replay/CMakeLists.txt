@@ -14,6 +14,9 @@ endif()
 panonav_add_component(camera_replay recording_format.cpp recording_writer.cpp
                       recording_camera.cpp replay_pacer.cpp)
 target_include_directories(panonav_camera_replay PUBLIC ${PROJECT_SOURCE_DIR}/platform)
+# Image-folder replay decodes with the codecs of panonav_replay and paces like the recordings.
+panonav_add_component(camera_folder image_folder_camera.cpp timestamps_file.cpp)
+target_include_directories(panonav_camera_folder PUBLIC ${PROJECT_SOURCE_DIR}/platform)
 
 panonav_add_component(replay file_bytes.cpp npy_file.cpp image_file.cpp ${panonav_replay_codecs}
                       can_log_bus.cpp can_scan_sender.cpp)
