@@ -18,3 +18,6 @@ if(PANONAV_WITH_IMAGE_IO)
   panonav_add_test(image_folder_camera_test image_folder_camera_test.cpp
                    LINK ${panonav_folder_links})
 endif()
+
+panonav_add_test(mock_camera_test mock_camera_test.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp LINK panonav_base)
