@@ -14,6 +14,7 @@ struct FrameRows {
   const std::uint8_t* chroma = nullptr;  // NV12: start of the UV plane
   int width = 0;
   const YuvCoefficients* coefficients = nullptr;
+  const YuvPlanarKernels* kernels = nullptr;
   ImageView rgb;                        // a whole RGB frame (RGB24, decoded or converted)
   const FisheyeRemap* remap = nullptr;  // fisheye: rows of the panorama over `rgb`
 };
@@ -22,19 +23,36 @@ const std::uint8_t* fetch_rgb(void* context, int y, std::uint8_t*) {
   return static_cast<const FrameRows*>(context)->rgb.row(y);
 }
 
+// Converted rows go to the resize as planes, which the SIMD converters write directly.
 const std::uint8_t* fetch_yuyv(void* context, int y, std::uint8_t* scratch) {
   const auto* f = static_cast<const FrameRows*>(context);
-  yuyv_row_to_rgb(f->data + static_cast<std::size_t>(y) * f->stride, f->width, *f->coefficients,
-                  scratch);
+  const auto w = static_cast<std::size_t>(f->width);
+  f->kernels->yuyv(f->data + static_cast<std::size_t>(y) * f->stride, f->width, *f->coefficients,
+                   scratch, scratch + w, scratch + 2 * w);
   return scratch;
 }
 
 const std::uint8_t* fetch_nv12(void* context, int y, std::uint8_t* scratch) {
   const auto* f = static_cast<const FrameRows*>(context);
-  nv12_row_to_rgb(f->data + static_cast<std::size_t>(y) * f->stride,
-                  f->chroma + static_cast<std::size_t>(y / 2) * f->stride, f->width,
-                  *f->coefficients, scratch);
+  const auto w = static_cast<std::size_t>(f->width);
+  f->kernels->nv12(f->data + static_cast<std::size_t>(y) * f->stride,
+                   f->chroma + static_cast<std::size_t>(y / 2) * f->stride, f->width,
+                   *f->coefficients, scratch, scratch + w, scratch + 2 * w);
   return scratch;
+}
+
+// The remap reads the sensor image anywhere, so YUV frames are first converted whole, to
+// interleaved RGB like the other whole-frame sources.
+void convert_whole(const FrameRows& f, PixelFormat format, int height, MutableImageView rgb) {
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* row = f.data + static_cast<std::size_t>(y) * f.stride;
+    if (format == PixelFormat::kYuyv) {
+      yuyv_row_to_rgb(row, f.width, *f.coefficients, rgb.row(y));
+    } else {
+      nv12_row_to_rgb(row, f.chroma + static_cast<std::size_t>(y / 2) * f.stride, f.width,
+                      *f.coefficients, rgb.row(y));
+    }
+  }
 }
 
 const std::uint8_t* fetch_remap(void* context, int y, std::uint8_t* scratch) {
@@ -151,6 +169,7 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
     p.min_frame_bytes_ = min_bytes(o.format, o.width, o.height, p.stride_);
   }
   p.coefficients_ = yuv_coefficients(o.yuv_range);
+  p.kernels_ = yuv_planar_kernels(p.coefficients_);
 
   int resize_w = o.width;
   int resize_h = o.height;
@@ -184,6 +203,7 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
   spec.dst_height = o.target_height;
   spec.filter_x = axis_filter(o.filter, resize_w, o.target_width);
   spec.filter_y = axis_filter(o.filter, resize_h, o.target_height);
+  spec.planar = !o.fisheye && (o.format == PixelFormat::kYuyv || o.format == PixelFormat::kNv12);
   PANONAV_ASSIGN_OR_RETURN(RowResizer resizer, RowResizer::create(spec));
   p.resizer_ = std::move(resizer);
   return p;
@@ -220,6 +240,7 @@ Status Preprocessor::process(const std::uint8_t* data, std::size_t bytes,
   f.stride = stride_;
   f.width = o.width;
   f.coefficients = &coefficients_;
+  f.kernels = &kernels_;
   f.remap = remap_ ? &*remap_ : nullptr;
   MutableImageView whole{reinterpret_cast<std::uint8_t*>(rgb_.data()), o.width, o.height,
                          rgb_stride_};
@@ -242,8 +263,7 @@ Status Preprocessor::process(const std::uint8_t* data, std::size_t bytes,
   }
   if (remap_) {
     if (o.format == PixelFormat::kYuyv || o.format == PixelFormat::kNv12) {
-      // The remap reads the sensor image anywhere, so convert all of it first.
-      for (int y = 0; y < o.height; ++y) fetch(&f, y, whole.row(y));
+      convert_whole(f, o.format, o.height, whole);
       f.rgb = whole;
     }
     fetch = fetch_remap;

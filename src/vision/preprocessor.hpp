@@ -72,11 +72,15 @@ class Preprocessor {
   // Bytes a raw frame must have at least: the last row may stop at its last pixel.
   std::size_t min_frame_bytes() const { return min_frame_bytes_; }
 
+  // The YUV row converters in use ("sse2", "scalar").
+  const char* yuv_isa() const { return kernels_.isa; }
+
  private:
   PreprocessOptions options_;
   std::size_t stride_ = 0;
   std::size_t min_frame_bytes_ = 0;
   YuvCoefficients coefficients_{};
+  YuvPlanarKernels kernels_{};
   RowResizer resizer_;
   std::optional<FisheyeRemap> remap_;
   std::optional<MjpegDecoder> jpeg_;

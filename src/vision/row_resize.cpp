@@ -5,107 +5,12 @@
 #include <utility>
 
 #include "vision/resize_taps.hpp"
+#include "vision/row_resize_passes.hpp"
 
 namespace panonav::vision {
 namespace {
 
 constexpr int kMaxSide = 1 << 16;
-
-// Vertical pass with the tap count known at compile time: every output float is written once,
-// with the sum taken in tap order (the same order as the generic loop, so the same bits).
-template <int kTaps>
-void vertical_fixed(const std::uint8_t* const* rows, const float* w, std::size_t n, float* acc) {
-  for (std::size_t i = 0; i < n; ++i) {
-    float s = w[0] * static_cast<float>(rows[0][i]);
-    for (int k = 1; k < kTaps; ++k) s += w[k] * static_cast<float>(rows[k][i]);
-    acc[i] = s;
-  }
-}
-
-void vertical_any(const std::uint8_t* const* rows, const float* w, int taps, std::size_t n,
-                  float* acc) {
-  for (std::size_t i = 0; i < n; ++i) acc[i] = w[0] * static_cast<float>(rows[0][i]);
-  for (int k = 1; k < taps; ++k) {
-    for (std::size_t i = 0; i < n; ++i) acc[i] += w[k] * static_cast<float>(rows[k][i]);
-  }
-}
-
-void vertical(const std::uint8_t* const* rows, const float* w, int taps, std::size_t n,
-              float* acc) {
-  switch (taps) {
-    case 1:
-      return vertical_fixed<1>(rows, w, n, acc);
-    case 2:
-      return vertical_fixed<2>(rows, w, n, acc);
-    case 3:
-      return vertical_fixed<3>(rows, w, n, acc);
-    case 4:
-      return vertical_fixed<4>(rows, w, n, acc);
-    case 5:
-      return vertical_fixed<5>(rows, w, n, acc);
-    case 6:
-      return vertical_fixed<6>(rows, w, n, acc);
-    default:
-      return vertical_any(rows, w, taps, n, acc);
-  }
-}
-
-template <int kTaps>
-void horizontal_fixed(const float* acc, const std::int32_t* index, const float* weight, int out_w,
-                      float* out) {
-  for (int x = 0; x < out_w; ++x) {
-    const std::int32_t* rx = index + static_cast<std::ptrdiff_t>(x) * kTaps;
-    const float* wx = weight + static_cast<std::ptrdiff_t>(x) * kTaps;
-    const float* p = acc + rx[0];
-    float r = wx[0] * p[0], g = wx[0] * p[1], b = wx[0] * p[2];
-    for (int k = 1; k < kTaps; ++k) {
-      p = acc + rx[k];
-      r += wx[k] * p[0];
-      g += wx[k] * p[1];
-      b += wx[k] * p[2];
-    }
-    out[0] = r;
-    out[1] = g;
-    out[2] = b;
-    out += kRgbChannels;
-  }
-}
-
-void horizontal_any(const float* acc, const std::int32_t* index, const float* weight, int taps,
-                    int out_w, float* out) {
-  for (int x = 0; x < out_w; ++x) {
-    const std::int32_t* rx = index + static_cast<std::ptrdiff_t>(x) * taps;
-    const float* wx = weight + static_cast<std::ptrdiff_t>(x) * taps;
-    const float* p = acc + rx[0];
-    float r = wx[0] * p[0], g = wx[0] * p[1], b = wx[0] * p[2];
-    for (int k = 1; k < taps; ++k) {
-      p = acc + rx[k];
-      r += wx[k] * p[0];
-      g += wx[k] * p[1];
-      b += wx[k] * p[2];
-    }
-    out[0] = r;
-    out[1] = g;
-    out[2] = b;
-    out += kRgbChannels;
-  }
-}
-
-void horizontal(const float* acc, const std::int32_t* index, const float* weight, int taps,
-                int out_w, float* out) {
-  switch (taps) {
-    case 1:
-      return horizontal_fixed<1>(acc, index, weight, out_w, out);
-    case 2:
-      return horizontal_fixed<2>(acc, index, weight, out_w, out);
-    case 4:
-      return horizontal_fixed<4>(acc, index, weight, out_w, out);
-    case 5:
-      return horizontal_fixed<5>(acc, index, weight, out_w, out);
-    default:
-      return horizontal_any(acc, index, weight, taps, out_w, out);
-  }
-}
 
 }  // namespace
 
@@ -154,11 +59,15 @@ Result<RowResizer> RowResizer::create(const RowResizeSpec& s) {
   auto* yw = reinterpret_cast<float*>(base + y_weight);
   detail::fill_resize_taps(s.filter_x, s.src_width, s.dst_width, tx, xi, xw);
   detail::fill_resize_taps(s.filter_y, s.src_height, s.dst_height, ty, yi, yw);
-  // The horizontal pass reads interleaved RGB, so its indices become float offsets; the
-  // uint8 -> [0, 1] scale rides on the vertical weights, saving a multiply per sample.
-  for (std::size_t i = 0; i < nx; ++i) xi[i] *= kRgbChannels;
+  // Interleaved rows put pixel i's R at float 3 i; planar rows at i. The uint8 -> [0, 1] scale
+  // rides on the vertical weights, saving a multiply per sample.
+  if (!s.planar) {
+    for (std::size_t i = 0; i < nx; ++i) xi[i] *= kRgbChannels;
+  }
+  r.channel_step_ = s.planar ? static_cast<std::size_t>(s.src_width) : 1;
   for (std::size_t i = 0; i < ny; ++i) yw[i] /= 255.0f;
   r.spec_ = s;
+  r.passes_ = detail::best_row_resize_passes();
   r.x_ = {tx, xi, xw};
   r.y_ = {ty, yi, yw};
   r.acc_ = reinterpret_cast<float*>(base + acc);
@@ -189,8 +98,8 @@ void RowResizer::run(FetchRgbRow fetch, void* context, MutableFloatImageView dst
       }
       rows[k] = cached_[slot];
     }
-    vertical(rows, wy, taps, n, acc_);
-    horizontal(acc_, x_.index, x_.weight, x_.taps, s.dst_width, dst.row(y));
+    passes_.vertical(rows, wy, taps, n, acc_);
+    passes_.horizontal(acc_, channel_step_, x_.index, x_.weight, x_.taps, s.dst_width, dst.row(y));
   }
 }
 

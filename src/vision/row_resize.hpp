@@ -17,6 +17,7 @@
 #include "panonav/status.hpp"
 #include "vision/image.hpp"
 #include "vision/resize.hpp"
+#include "vision/row_resize_passes.hpp"
 
 namespace panonav::vision {
 
@@ -27,11 +28,14 @@ struct RowResizeSpec {
   int dst_height = 0;
   ResizeFilter filter_x = ResizeFilter::kArea;
   ResizeFilter filter_y = ResizeFilter::kArea;
+  // Source rows are three planes (src_width bytes of R, then G, then B) instead of interleaved
+  // RGB; the output is interleaved either way.
+  bool planar = false;
 };
 
 // Makes source row `y` available: either returns a pointer to an existing row (an RGB24 frame)
-// or writes src_width * 3 bytes into `scratch` and returns it. Called with y in
-// non-decreasing order within one run(), at most once per row.
+// or writes src_width * 3 bytes (in the spec's layout) into `scratch` and returns it. Called with y
+// in non-decreasing order within one run(), at most once per row.
 using FetchRgbRow = const std::uint8_t* (*)(void* context, int y, std::uint8_t* scratch);
 
 class RowResizer {
@@ -42,6 +46,8 @@ class RowResizer {
 
   const RowResizeSpec& spec() const { return spec_; }
   int taps_y() const { return y_.taps; }
+  // The instruction set of the passes in use ("avx2", "baseline").
+  const char* isa() const { return passes_.isa; }
 
   // Resizes the source that `fetch` produces into `dst`, whose size must be the spec's (the
   // caller checks; this is the per-frame path). Allocates nothing.
@@ -50,13 +56,15 @@ class RowResizer {
  private:
   struct Axis {
     int taps = 0;
-    const std::int32_t* index = nullptr;  // [out][taps]; x: float offsets (pixel * 3)
+    const std::int32_t* index = nullptr;  // [out][taps]; x: offsets of the R sample
     const float* weight = nullptr;        // [out][taps]; y: divided by 255
   };
 
   RowResizeSpec spec_;
+  detail::RowResizePasses passes_{};
   Axis x_;
   Axis y_;
+  std::size_t channel_step_ = 1;           // floats from a pixel's R to its G (1 or src_width)
   float* acc_ = nullptr;                   // one vertically filtered row, src_width * 3 floats
   std::uint8_t* rows_ = nullptr;           // taps_y cached source rows
   std::size_t row_bytes_ = 0;              // stride between cached rows

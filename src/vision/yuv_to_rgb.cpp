@@ -71,4 +71,46 @@ void nv12_row_to_rgb(const std::uint8_t* y_row, const std::uint8_t* uv_row, int 
   }
 }
 
+void yuyv_row_to_planes__scalar(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
+                                std::uint8_t* r, std::uint8_t* g, std::uint8_t* b) {
+  std::uint8_t px[6];
+  for (int x = 0; x < width; x += 2) {
+    const Chroma ch = chroma_terms(yuyv[1], yuyv[3], c);
+    put_pixel(yuyv[0], ch, c, px);
+    put_pixel(yuyv[2], ch, c, px + 3);
+    r[x] = px[0], g[x] = px[1], b[x] = px[2];
+    r[x + 1] = px[3], g[x + 1] = px[4], b[x + 1] = px[5];
+    yuyv += 4;
+  }
+}
+
+void nv12_row_to_planes__scalar(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
+                                const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
+                                std::uint8_t* b) {
+  std::uint8_t px[6];
+  for (int x = 0; x < width; x += 2) {
+    const Chroma ch = chroma_terms(uv_row[x], uv_row[x + 1], c);
+    put_pixel(y_row[x], ch, c, px);
+    put_pixel(y_row[x + 1], ch, c, px + 3);
+    r[x] = px[0], g[x] = px[1], b[x] = px[2];
+    r[x + 1] = px[3], g[x + 1] = px[4], b[x + 1] = px[5];
+  }
+}
+
+YuvPlanarKernels yuv_planar_kernels(const YuvCoefficients& c) {
+#if defined(__SSE2__)
+  const std::int32_t fits[] = {c.y_scale, c.r_v, c.g_u, c.g_v, c.b_u / 2, c.y_offset};
+  bool ok = c.b_u % 2 == 0;
+  for (std::int32_t v : fits) ok = ok && v >= 0 && v <= 32767;
+#if defined(__x86_64__) || defined(_M_X64)
+  if (ok && __builtin_cpu_supports("avx2")) {
+    return {"avx2", yuyv_row_to_planes__avx2, nv12_row_to_planes__avx2};
+  }
+#endif
+  if (ok) return {"sse2", yuyv_row_to_planes__sse2, nv12_row_to_planes__sse2};
+#endif
+  (void)c;
+  return {"scalar", yuyv_row_to_planes__scalar, nv12_row_to_planes__scalar};
+}
+
 }  // namespace panonav::vision

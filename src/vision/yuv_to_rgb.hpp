@@ -45,4 +45,42 @@ void yuyv_row_to_rgb(const std::uint8_t* yuyv, int width, const YuvCoefficients&
 void nv12_row_to_rgb(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
                      const YuvCoefficients& c, std::uint8_t* rgb);
 
+// The same conversions writing three planes (R, G, B: `width` bytes each), the layout the
+// streaming resize takes from converted rows: every channel is then a contiguous run, which SIMD
+// stores directly without re-interleaving. __scalar is the reference; yuv_planar_kernels()
+// returns the fastest variant this CPU runs, which gives the same bytes.
+void yuyv_row_to_planes__scalar(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
+                                std::uint8_t* r, std::uint8_t* g, std::uint8_t* b);
+void nv12_row_to_planes__scalar(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
+                                const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
+                                std::uint8_t* b);
+#if defined(__SSE2__)
+// SSE2 is part of x86-64, so these need no run-time check there.
+void yuyv_row_to_planes__sse2(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
+                              std::uint8_t* r, std::uint8_t* g, std::uint8_t* b);
+void nv12_row_to_planes__sse2(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
+                              const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
+                              std::uint8_t* b);
+#endif
+#if defined(__x86_64__) || defined(_M_X64)
+// AVX2, sixteen pixels per step; only where the CPU has AVX2.
+void yuyv_row_to_planes__avx2(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
+                              std::uint8_t* r, std::uint8_t* g, std::uint8_t* b);
+void nv12_row_to_planes__avx2(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
+                              const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
+                              std::uint8_t* b);
+#endif
+
+struct YuvPlanarKernels {
+  const char* isa;
+  void (*yuyv)(const std::uint8_t*, int, const YuvCoefficients&, std::uint8_t*, std::uint8_t*,
+               std::uint8_t*);
+  void (*nv12)(const std::uint8_t*, const std::uint8_t*, int, const YuvCoefficients&, std::uint8_t*,
+               std::uint8_t*, std::uint8_t*);
+};
+
+// The SIMD kernels need every coefficient to fit int16 (b_u as b_u / 2 on doubled U'); both
+// ranges' do, and other sets get the scalar kernels.
+YuvPlanarKernels yuv_planar_kernels(const YuvCoefficients& c);
+
 }  // namespace panonav::vision

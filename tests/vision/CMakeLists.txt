@@ -5,7 +5,7 @@ panonav_add_test(vision_test image_test.cpp resize_test.cpp colormap_test.cpp ${
 # Camera-frame preprocessing: conversions, the streaming resize, MJPEG, the fisheye remap and its
 # calibration file, against numpy goldens (tools/make_vision_fixture.py) and analytic cases.
 panonav_add_test(vision_preprocess_test preprocess_golden_test.cpp preprocess_test.cpp
-                 fisheye_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+                 fisheye_test.cpp yuv_simd_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
                  LINK panonav_vision panonav_base)
 
 # The file-format tests and the golden comparisons (which read .npy fixtures) need
