@@ -21,3 +21,8 @@ endif()
 
 panonav_add_test(mock_camera_test mock_camera_test.cpp
                  ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp LINK panonav_base)
+
+if(TARGET panonav_libcamera)
+  panonav_add_test(libcamera_camera_test libcamera_camera_test.cpp
+                   LINK panonav_libcamera panonav_base)
+endif()
