@@ -177,6 +177,9 @@ int main(int argc, char** argv) {
 #if defined(PANONAV_BENCH_JPEG)
   const std::vector<std::uint8_t> jpeg = to_jpeg(rgb);
   run("mjpeg auto (area), q85 4:2:2", opts(PixelFormat::kMjpeg), jpeg, frames, true);
+  PreprocessOptions scaled = opts(PixelFormat::kMjpeg);
+  scaled.mjpeg_dct_downscale = true;
+  run("mjpeg dct 1/2 + area, q85 4:2:2", scaled, jpeg, frames, true);
 #else
   std::printf("mjpeg: not built (PANONAV_WITH_IMAGE_IO=OFF)\n");
 #endif

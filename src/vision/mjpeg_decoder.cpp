@@ -132,7 +132,16 @@ bool decode_guarded(detail::MjpegState* s, const std::uint8_t* data, std::size_t
     return false;
   }
   cinfo->out_color_space = JCS_RGB;
+  cinfo->scale_num = 1;
+  cinfo->scale_denom = static_cast<unsigned>(s->options.scale_denom);
   jpeg_start_decompress(cinfo);
+  if (cinfo->output_width != static_cast<JDIMENSION>(dst.width) ||
+      cinfo->output_height != static_cast<JDIMENSION>(dst.height)) {
+    s->failure = Failure::kWrongSize;  // cannot happen for a frame of the right size
+    std::snprintf(s->message, sizeof s->message, "%ux%u after scaling", cinfo->output_width,
+                  cinfo->output_height);
+    return false;
+  }
   if (cinfo->output_components != kRgbChannels) {
     s->failure = Failure::kChannels;
     std::snprintf(s->message, sizeof s->message, "%d", cinfo->output_components);
@@ -185,6 +194,11 @@ Result<MjpegDecoder> MjpegDecoder::create(const MjpegDecoderOptions& options) {
                             std::to_string(options.height) + " is outside [1, " +
                             std::to_string(JPEG_MAX_DIMENSION) + "]");
   }
+  const int denom = options.scale_denom;
+  if (denom != 1 && denom != 2 && denom != 4 && denom != 8) {
+    return invalid_argument("MJPEG decoder: scale_denom " + std::to_string(denom) +
+                            " is not 1, 2, 4 or 8");
+  }
   MjpegDecoder d;
   d.state_ = std::make_unique<detail::MjpegState>();
   detail::MjpegState* s = d.state_.get();
@@ -216,10 +230,11 @@ Status MjpegDecoder::decode(const std::uint8_t* data, std::size_t bytes, Mutable
   if (!state_) return failed_precondition("MJPEG decoder: not created");
   detail::MjpegState* s = state_.get();
   const MjpegDecoderOptions& o = s->options;
-  if (dst.data == nullptr || dst.width != o.width || dst.height != o.height ||
-      dst.row_stride < static_cast<std::size_t>(o.width) * kRgbChannels) {
-    return invalid_argument("MJPEG decoder: output view does not fit a " + std::to_string(o.width) +
-                            "x" + std::to_string(o.height) + " frame");
+  const int ow = output_width(o), oh = output_height(o);
+  if (dst.data == nullptr || dst.width != ow || dst.height != oh ||
+      dst.row_stride < static_cast<std::size_t>(ow) * kRgbChannels) {
+    return invalid_argument("MJPEG decoder: output view is not " + std::to_string(ow) + "x" +
+                            std::to_string(oh));
   }
   if (data == nullptr || bytes < 4) {
     return data_loss("MJPEG frame of " + std::to_string(bytes) + " bytes is too short");

@@ -27,6 +27,10 @@ struct MjpegDecoderOptions {
   // DCT coefficients for the whole image: about 6 bytes per pixel more. Cameras send baseline
   // JPEG, so this is off by default; a multi-scan frame then fails with ResourceExhausted.
   bool allow_progressive = false;
+  // Decode at 1 / scale_denom of the frame size (1, 2, 4 or 8) with libjpeg's scaled inverse
+  // DCT, which skips most of the IDCT and upsampling work; output size is
+  // ceil(width / scale_denom) x ceil(height / scale_denom).
+  int scale_denom = 1;
 };
 
 class MjpegDecoder {
@@ -44,8 +48,16 @@ class MjpegDecoder {
   // Bytes of the arena create() allocates for `options` (reported in the docs and benchmark).
   static std::size_t arena_bytes(const MjpegDecoderOptions& options);
 
-  // Decodes one JPEG into `dst` (options' size, row stride >= width * 3). Grayscale JPEGs come
-  // out as R = G = B. Errors: DataLoss for corrupt or truncated data, InvalidArgument for a
+  // Size of the decoded image: the frame size divided by scale_denom, rounded up.
+  static int output_width(const MjpegDecoderOptions& o) {
+    return (o.width + o.scale_denom - 1) / o.scale_denom;
+  }
+  static int output_height(const MjpegDecoderOptions& o) {
+    return (o.height + o.scale_denom - 1) / o.scale_denom;
+  }
+
+  // Decodes one JPEG into `dst` (the output size, row stride >= its width * 3). Grayscale JPEGs
+  // come out as R = G = B. Errors: DataLoss for corrupt or truncated data, InvalidArgument for a
   // frame of another size, Unsupported for CMYK, ResourceExhausted when the arena is too small.
   // Allocates nothing when it succeeds; a failure allocates only its message.
   Status decode(const std::uint8_t* data, std::size_t bytes, MutableImageView dst);

@@ -135,12 +135,29 @@ Status validate(const PreprocessOptions& o) {
                               std::to_string(o.fisheye->image_width) + "x" +
                               std::to_string(o.fisheye->image_height) + " images");
     }
+    if (o.mjpeg_dct_downscale) {
+      return invalid_argument(name +
+                              ": mjpeg_dct_downscale cannot be combined with a fisheye "
+                              "calibration (it is in full-size pixels)");
+    }
     if (o.equirect_width < 0 || o.equirect_width == 1 || o.equirect_width > (1 << 15)) {
       return invalid_argument(name + ": equirect_width " + std::to_string(o.equirect_width) +
                               " must be 0 (the frame width) or in [2, 32768]");
     }
   }
   return Status::ok();
+}
+
+// The largest libjpeg scale denominator whose output still covers the target.
+int dct_scale_denom(const PreprocessOptions& o) {
+  if (o.format != PixelFormat::kMjpeg || !o.mjpeg_dct_downscale) return 1;
+  int best = 1;
+  for (int d : {2, 4, 8}) {
+    if ((o.width + d - 1) / d >= o.target_width && (o.height + d - 1) / d >= o.target_height) {
+      best = d;
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -171,8 +188,17 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
   p.coefficients_ = yuv_coefficients(o.yuv_range);
   p.kernels_ = yuv_planar_kernels(p.coefficients_);
 
+  const MjpegDecoderOptions jpeg_options{o.width, o.height, o.allow_progressive_jpeg,
+                                         dct_scale_denom(o)};
+  // The image the resize starts from: the frame, the panorama, or the scaled JPEG decode.
   int resize_w = o.width;
   int resize_h = o.height;
+  int rgb_w = o.width;
+  int rgb_h = o.height;
+  if (o.format == PixelFormat::kMjpeg) {
+    rgb_w = resize_w = MjpegDecoder::output_width(jpeg_options);
+    rgb_h = resize_h = MjpegDecoder::output_height(jpeg_options);
+  }
   if (o.fisheye) {
     const int ew = o.equirect_width != 0 ? o.equirect_width : o.width;
     PANONAV_ASSIGN_OR_RETURN(FisheyeRemap remap, FisheyeRemap::create(*o.fisheye, ew, ew / 2));
@@ -184,16 +210,17 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
   // JPEG decoder writes its own rows, and the remap reads the sensor image anywhere.
   const bool whole_rgb =
       o.format == PixelFormat::kMjpeg || (o.fisheye && o.format != PixelFormat::kRgb24);
+  p.rgb_width_ = rgb_w;
+  p.rgb_height_ = rgb_h;
   if (whole_rgb) {
-    p.rgb_stride_ = align_up(static_cast<std::size_t>(o.width) * kRgbChannels);
-    p.rgb_ = AlignedBuffer(p.rgb_stride_ * static_cast<std::size_t>(o.height));
+    p.rgb_stride_ = align_up(static_cast<std::size_t>(rgb_w) * kRgbChannels);
+    p.rgb_ = AlignedBuffer(p.rgb_stride_ * static_cast<std::size_t>(rgb_h));
     if (p.rgb_.failed()) {
       return resource_exhausted("preprocess " + frame_name(o) + ": out of memory for the frame");
     }
   }
   if (o.format == PixelFormat::kMjpeg) {
-    PANONAV_ASSIGN_OR_RETURN(MjpegDecoder jpeg,
-                             MjpegDecoder::create({o.width, o.height, o.allow_progressive_jpeg}));
+    PANONAV_ASSIGN_OR_RETURN(MjpegDecoder jpeg, MjpegDecoder::create(jpeg_options));
     p.jpeg_ = std::move(jpeg);
   }
   RowResizeSpec spec;
@@ -212,9 +239,10 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
 std::size_t Preprocessor::allocated_bytes() const {
   // Approximate where the parts own opaque memory; exact for the frame buffer.
   std::size_t bytes = rgb_.size();
-  if (jpeg_)
+  if (jpeg_) {
     bytes += MjpegDecoder::arena_bytes(
-        {options_.width, options_.height, options_.allow_progressive_jpeg});
+        {options_.width, options_.height, options_.allow_progressive_jpeg, 1});
+  }
   if (remap_) bytes += static_cast<std::size_t>(remap_->width()) * remap_->height() * 8;
   return bytes;
 }
@@ -242,7 +270,7 @@ Status Preprocessor::process(const std::uint8_t* data, std::size_t bytes,
   f.coefficients = &coefficients_;
   f.kernels = &kernels_;
   f.remap = remap_ ? &*remap_ : nullptr;
-  MutableImageView whole{reinterpret_cast<std::uint8_t*>(rgb_.data()), o.width, o.height,
+  MutableImageView whole{reinterpret_cast<std::uint8_t*>(rgb_.data()), rgb_width_, rgb_height_,
                          rgb_stride_};
   FetchRgbRow fetch = fetch_rgb;
   switch (o.format) {

@@ -52,6 +52,11 @@ struct PreprocessOptions {
   std::optional<FisheyeCalibration> fisheye;
   int equirect_width = 0;
   bool allow_progressive_jpeg = false;  // see MjpegDecoderOptions
+  // MJPEG only, not with fisheye: let libjpeg decode at 1/2, 1/4 or 1/8 size (the smallest
+  // that still has at least the target's width and height) before the resize. About twice as
+  // fast for 1920x960 -> 512x256; the scaled IDCT is a low-pass filter of its own, so the
+  // result is close to, but not the same as, the full decode's (docs/CAMERA.md).
+  bool mjpeg_dct_downscale = false;
 };
 
 class Preprocessor {
@@ -86,6 +91,8 @@ class Preprocessor {
   std::optional<MjpegDecoder> jpeg_;
   AlignedBuffer rgb_;  // the whole frame as RGB, when MJPEG or the remap needs it
   std::size_t rgb_stride_ = 0;
+  int rgb_width_ = 0;  // the frame's size, or the scaled JPEG decode's
+  int rgb_height_ = 0;
 };
 
 }  // namespace panonav::vision

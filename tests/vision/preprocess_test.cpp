@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -216,6 +218,47 @@ TEST(Preprocessor, ProgressiveJpegNeedsItsOption) {
   double diff = 0.0;
   for (std::size_t i = 0; i < want.size(); ++i) diff += std::abs(out.floats[i] - want[i]);
   EXPECT_LT(diff / static_cast<double>(want.size()), 2.0 / 255.0);
+}
+
+// Decoding at reduced size with libjpeg's scaled IDCT gives nearly the full decode's result on
+// camera-sized smooth content (1920 -> 960 -> 512 against 1920 -> 512); on the small noisy
+// fixtures (70 -> 35 -> 32 against 70 -> 32) the two filter footprints differ a lot relative to
+// the noise, so there the bound only says the picture is the same one.
+TEST(Preprocessor, JpegDctDownscaleIsCloseToTheFullDecode) {
+  for (const char* name : {"jpeg420.jpg", "jpeg422.jpg", "jpeg_baseline_1920x960.jpg"}) {
+    SCOPED_TRACE(name);
+    const std::vector<std::uint8_t> jpeg = read_fixture(name);
+    ASSERT_FALSE(jpeg.empty());
+    const bool big = std::string(name).find("1920") != std::string::npos;
+    PreprocessOptions o = big ? raw(PixelFormat::kMjpeg, 1920, 960, 512, 256)
+                              : raw(PixelFormat::kMjpeg, 70, 38, 32, 16);
+    Output full(o.target_width, o.target_height), fast(o.target_width, o.target_height);
+    Result<Preprocessor> p = Preprocessor::create(o);
+    ASSERT_TRUE(p.is_ok());
+    ASSERT_TRUE(p->process(jpeg.data(), jpeg.size(), full.view()).is_ok());
+    o.mjpeg_dct_downscale = true;
+    Result<Preprocessor> q = Preprocessor::create(o);
+    ASSERT_TRUE(q.is_ok());
+    const std::uint64_t before = panonav::testing::allocation_count();
+    ASSERT_TRUE(q->process(jpeg.data(), jpeg.size(), fast.view()).is_ok());
+    EXPECT_EQ(panonav::testing::allocation_count(), before);
+    double sum = 0.0, worst = 0.0;
+    for (std::size_t i = 0; i < full.floats.size(); ++i) {
+      const double d = std::abs(full.floats[i] - fast.floats[i]);
+      sum += d;
+      worst = std::max(worst, d);
+    }
+    const double mean = sum / static_cast<double>(full.floats.size());
+    EXPECT_LT(mean, (big ? 0.5 : 15.0) / 255.0);
+    EXPECT_LT(worst, (big ? 3.0 : 120.0) / 255.0);
+    EXPECT_GT(worst, 0.0);  // it really took the other path
+    std::printf("%s: dct downscale vs full decode: mean %.2f, max %.2f levels\n", name,
+                mean * 255.0, worst * 255.0);
+  }
+  PreprocessOptions o = raw(PixelFormat::kMjpeg, 400, 200, 64, 32);
+  o.mjpeg_dct_downscale = true;
+  o.fisheye = FisheyeCalibration{400, 200, {{99.5, 99.5, 90, 180}, {299.5, 99.5, 90, 180}}};
+  EXPECT_FALSE(Preprocessor::create(o).is_ok());
 }
 
 // For an RGB24 frame the streaming resize computes exactly what ResizePlan does: the same taps,
