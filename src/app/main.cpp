@@ -24,11 +24,14 @@ int main(int argc, char** argv) {
       "panonav COMMAND ...\n"
       "  infer MODEL IMAGE --out DIR [--threads N]   depth, logits and labels of one panorama\n"
       "  bench MODEL [--threads N] [--frames K] [--json]   time, MACs and memory per layer\n"
-      "  sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]   free space";
+      "  sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]   free space\n"
+      "  eval MODEL DIR [--json] [--threads N] [--limit N] [--sectors-config FILE]   accuracy on "
+      "scenegen scenes";
   if (argc < 2) return usage(kUsage);
   if (std::strcmp(argv[1], "infer") == 0) return cmd_infer(argc, argv);
   if (std::strcmp(argv[1], "bench") == 0) return cmd_bench(argc, argv);
   if (std::strcmp(argv[1], "sectors") == 0) return cmd_sectors(argc, argv);
+  if (std::strcmp(argv[1], "eval") == 0) return cmd_eval(argc, argv);
   if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
     std::printf("usage: %s\n", kUsage);
     return 0;

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: Apache-2.0
+// The scenes of a panonav-scenegen folder: every NNNNNN.json with its three images
+// (docs/SCENEGEN.md), in index order. Load-time only: listing allocates.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "panonav/status.hpp"
+
+namespace panonav::eval {
+
+struct SceneFiles {
+  std::string json, rgb, depth, labels;  // paths
+};
+
+// NotFound (naming the folder or the missing file) when the folder does not exist, holds no
+// scene, or a scene lacks one of its files.
+Result<std::vector<SceneFiles>> list_scenes(const std::string& dir);
+
+}  // namespace panonav::eval
