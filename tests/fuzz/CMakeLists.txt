@@ -95,3 +95,10 @@ target_include_directories(fuzz_recording PRIVATE ${PROJECT_SOURCE_DIR}/platform
 add_executable(make_recording_seeds make_recording_seeds.cpp)
 target_link_libraries(make_recording_seeds PRIVATE panonav_camera_replay panonav_base
                       panonav_warnings)
+
+# The dual-fisheye calibration parser and the remap table built from what it accepts
+# (src/vision/fisheye_*.cpp, compiled here with the fuzzer's instrumentation).
+panonav_add_fuzzer(fuzz_fisheye_calibration fuzz_fisheye_calibration.cpp fisheye fisheye.dict)
+target_sources(fuzz_fisheye_calibration PRIVATE
+               ${PROJECT_SOURCE_DIR}/src/vision/fisheye_calibration.cpp
+               ${PROJECT_SOURCE_DIR}/src/vision/fisheye_remap.cpp)
