@@ -88,6 +88,7 @@ TEST(MetricsGolden, MatchesThePythonMetrics) {
   EXPECT_EQ(static_cast<std::int64_t>(r.frames), *g.find("frames")->as_int64());
   EXPECT_EQ(static_cast<std::int64_t>(r.depth.pixels), *g.find("depth_pixels")->as_int64());
   EXPECT_EQ(static_cast<std::int64_t>(r.sectors.count), *g.find("sector_count")->as_int64());
+  EXPECT_EQ(r.semantic.classes_present, *g.find("classes_present")->as_int64());
   expect_close(*g.find("mre"), r.depth.mre, "mre");
   expect_close(*g.find("mae"), r.depth.mae, "mae");
   expect_close(*g.find("rmse"), r.depth.rmse, "rmse");

@@ -162,6 +162,7 @@ class Metrics:
             "miou": float(np.mean([iou[k] for k in present])) if present else None,
             "macc": float(np.mean([acc[k] for k in present])) if present else None,
             "floor_iou": iou[self.floor_class],
+            "classes_present": len(present),
             "class_iou": iou,
             "class_acc": acc,
             "sector_count": int(errors.size),

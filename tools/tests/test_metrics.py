@@ -116,6 +116,7 @@ class SemanticMetricsTest(unittest.TestCase):
         self.assertAlmostEqual(r["miou"], (2 / 3 + 1 / 3 + 2 / 3) / 3, places=12)
         self.assertAlmostEqual(r["macc"], (2 / 3 + 1 / 2 + 2 / 3) / 3, places=12)
         self.assertAlmostEqual(r["floor_iou"], 2 / 3, places=12)
+        self.assertEqual(r["classes_present"], 3)
 
     def test_false_positive_of_an_absent_class_lowers_nothing_but_its_own_iou(self):
         # Class 3 never occurs in gt, but is predicted on a class-1 pixel: IoU_3 = 0, and it
