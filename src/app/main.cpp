@@ -26,12 +26,15 @@ int main(int argc, char** argv) {
       "  bench MODEL [--threads N] [--frames K] [--json]   time, MACs and memory per layer\n"
       "  sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]   free space\n"
       "  eval MODEL DIR [--json] [--threads N] [--limit N] [--sectors-config FILE]   accuracy on "
-      "scenegen scenes";
+      "scenegen scenes\n"
+      "  record --device /dev/videoN --frames K --out FILE [--format F] [--width W --height H]   "
+      "raw camera recording";
   if (argc < 2) return usage(kUsage);
   if (std::strcmp(argv[1], "infer") == 0) return cmd_infer(argc, argv);
   if (std::strcmp(argv[1], "bench") == 0) return cmd_bench(argc, argv);
   if (std::strcmp(argv[1], "sectors") == 0) return cmd_sectors(argc, argv);
   if (std::strcmp(argv[1], "eval") == 0) return cmd_eval(argc, argv);
+  if (std::strcmp(argv[1], "record") == 0) return cmd_record(argc, argv);
   if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
     std::printf("usage: %s\n", kUsage);
     return 0;

@@ -26,3 +26,9 @@ if(TARGET panonav_libcamera)
   panonav_add_test(libcamera_camera_test libcamera_camera_test.cpp
                    LINK panonav_libcamera panonav_base)
 endif()
+
+if(TARGET panonav_cli)
+  panonav_add_test(record_cli_test record_cli_test.cpp LINK panonav_base)
+  target_compile_definitions(record_cli_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
+  add_dependencies(record_cli_test panonav_cli)
+endif()
