@@ -46,7 +46,9 @@ def parse_args(argv):
     p.add_argument("--val", help="scenegen folder with held-out seeds")
     p.add_argument("--val-limit", type=int, default=100)
     p.add_argument("--out", required=True, help="run folder")
-    p.add_argument("--steps", type=int, default=6000, help="steps of the LR schedule")
+    p.add_argument("--steps", type=int,
+                   help="steps of the LR schedule (default 6000; on --resume, a new total "
+                        "re-fits the rest of the cosine decay to it)")
     p.add_argument("--batch", type=int, default=8)
     p.add_argument("--lr", type=float, default=2e-3)
     p.add_argument("--warmup", type=int, default=100)
@@ -151,8 +153,12 @@ def main(argv):
         for key in ("max_minutes", "export", "export_size", "threads", "val", "val_every",
                     "val_limit"):
             saved[key] = getattr(args, key)
+        if args.steps is not None:
+            saved["steps"] = args.steps
         args = argparse.Namespace(**saved)
         args.resume = True
+    elif args.steps is None:
+        args.steps = 6000
 
     data = SceneSet(args.data)
     size = data.size
@@ -200,7 +206,7 @@ def main(argv):
           % (args.out, len(data), size[1], size[0], sum(p.numel() for p in model.parameters()),
              step, args.steps), flush=True)
     t_start = time.time()
-    t_log, run_sum = time.time(), {}
+    t_log, run_sum, run_steps = time.time(), {}, 0
     while step < args.steps and not stop["flag"]:
         for g in opt.param_groups:
             g["lr"] = lr_at(step, args)
@@ -218,11 +224,12 @@ def main(argv):
         step += 1
         for k, v in terms.items():
             run_sum[k] = run_sum.get(k, 0.0) + float(v)
+        run_steps += 1
         if step % args.log_every == 0:
             now = time.time()
-            n = args.log_every
+            n = run_steps
             mean = {k: v / n for k, v in run_sum.items()}
-            sps = n * args.batch / (now - t_log)
+            sps = n * args.batch / (now - t_log)  # includes validation and checkpoints
             writer.writerow([step, round(now - t_start, 1), "%.3g" % lr_at(step - 1, args)]
                             + ["%.5g" % mean[k] for k in ("total", "seg", "dep", "mar", "obj")]
                             + ["%.2f" % sps])
@@ -230,7 +237,7 @@ def main(argv):
             print("step %d lr %.2e loss %.4f (seg %.4f dep %.4f mar %.4f obj %.4f) %.1f samples/s"
                   % (step, lr_at(step - 1, args), mean["total"], mean["seg"], mean["dep"],
                      mean["mar"], mean["obj"], sps), flush=True)
-            t_log, run_sum = now, {}
+            t_log, run_sum, run_steps = now, {}, 0
         if val is not None and args.val_every and step % args.val_every == 0:
             r = validate(model, val, args.val_limit)
             print("val step %d: %s" % (step, json.dumps({k: round(v, 4) for k, v in r.items()
