@@ -5,6 +5,8 @@ if(TARGET panonav_linux)
   panonav_add_test(v4l2_camera_test v4l2_camera_test.cpp
                    ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
                    LINK panonav_linux panonav_base)
+  panonav_add_test(v4l2_recording_test v4l2_recording_test.cpp
+                   LINK panonav_linux panonav_camera_replay panonav_base)
 endif()
 
 panonav_add_test(recording_test recording_test.cpp
