@@ -54,7 +54,7 @@ Status read_png(const std::string& path, Want want, int width, int height, void*
   if (png_image_finish_read(&img, nullptr, buffer, 0, nullptr) == 0) {
     const std::string why = img.message;
     png_image_free(&img);
-    return data_loss(path + ": corrupt PNG: " + why);
+    return data_loss(path + ": corrupt or truncated PNG: " + why);
   }
   png_image_free(&img);
   return Status::ok();

@@ -179,7 +179,7 @@ TEST_F(EvalCli, BadInputIsNamed) {
   const std::string cut = copy_scenes("truncated");
   const std::string depth = cut + "/000000_depth.png";
   fs::resize_file(depth, fs::file_size(depth) / 2);
-  expect_fail(eval(kModel + " " + cut), depth + ": corrupt PNG");
+  expect_fail(eval(kModel + " " + cut), depth + ": corrupt or truncated PNG");
 
   const std::string missing = copy_scenes("missing");
   fs::remove(missing + "/000002_labels.png");
