@@ -146,8 +146,9 @@ Timing run(const char* name, const PreprocessOptions& o, const std::vector<std::
   }
   std::sort(ms.begin(), ms.end());
   Timing t{ms[ms.size() / 2], ms[std::min(ms.size() - 1, ms.size() * 99 / 100)]};
-  std::printf("%-34s %8zu B  median %7.3f ms  p99 %7.3f ms  %s\n", name, frame.size(), t.median,
-              t.p99,
+  std::printf("%-42s %-6s %7.2f MiB  median %7.3f ms  p99 %7.3f ms  %s\n", name,
+              o.format == PixelFormat::kYuyv || o.format == PixelFormat::kNv12 ? p->yuv_isa() : "",
+              static_cast<double>(p->allocated_bytes()) / (1 << 20), t.median, t.p99,
               against_target
                   ? (t.median <= kTargetMs ? "(<= 2 ms target: met)" : "(<= 2 ms target: MISSED)")
                   : "");
@@ -170,7 +171,10 @@ int main(int argc, char** argv) {
   const std::vector<std::uint8_t> rgb = scene_rgb();
   const std::vector<std::uint8_t> yuyv = to_yuyv(rgb);
   const std::vector<std::uint8_t> nv12 = to_nv12(rgb);
-  std::printf("Preprocessor::process, %dx%d -> 512x256, one thread, %d frames\n", kW, kH, frames);
+  std::printf(
+      "Preprocessor::process, %dx%d -> 512x256, one thread, %d frames (converter ISA;\n"
+      "MiB: memory allocated by create())\n",
+      kW, kH, frames);
   run("yuyv  auto (area)", opts(PixelFormat::kYuyv), yuyv, frames, true);
   run("nv12  auto (area)", opts(PixelFormat::kNv12), nv12, frames, true);
   run("rgb24 auto (area)", opts(PixelFormat::kRgb24), rgb, frames, true);

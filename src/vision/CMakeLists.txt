@@ -16,12 +16,18 @@ if(PANONAV_ARCH_X86)
   list(APPEND panonav_vision_simd yuv_to_rgb__sse2.cpp yuv_to_rgb__avx2.cpp
        row_resize_passes__avx2.cpp)
   set_source_files_properties(yuv_to_rgb__avx2.cpp row_resize_passes__avx2.cpp PROPERTIES
-    COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+    COMPILE_OPTIONS "-mavx2")
+elseif(PANONAV_ARCH_ARM64)
+  list(APPEND panonav_vision_simd yuv_to_rgb__neon.cpp)  # NEON is baseline on aarch64
 endif()
 
 panonav_add_component(vision rgb_image.cpp resize_taps.cpp resize.cpp colormap.cpp
                       yuv_to_rgb.cpp row_resize.cpp fisheye_calibration.cpp fisheye_remap.cpp
                       preprocessor.cpp ${panonav_vision_simd} ${panonav_vision_jpeg})
+# No multiply-add contraction: GCC fuses a * b + c into an FMA wherever the target has one
+# (aarch64 always), differently per loop shape, so the resize's float results would depend on
+# the ISA and on how a loop was written. Off, every variant rounds each product and sum alike.
+target_compile_options(panonav_vision PRIVATE -ffp-contract=off)
 
 if(PANONAV_WITH_IMAGE_IO)
   target_link_libraries(panonav_vision PUBLIC JPEG::JPEG)

@@ -51,6 +51,8 @@ class FisheyeRemap {
   int height() const { return height_; }
   // Fraction of panorama pixels that some lens sees.
   double coverage() const { return coverage_; }
+  // Bytes of the table (8 per panorama pixel).
+  std::size_t allocated_bytes() const { return memory_.size(); }
 
   // Writes row v (width * 3 bytes of RGB) of the panorama, sampling `sensor` (the calibration's
   // image size, RGB). Allocates nothing.

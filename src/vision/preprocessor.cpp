@@ -237,13 +237,13 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
 }
 
 std::size_t Preprocessor::allocated_bytes() const {
-  // Approximate where the parts own opaque memory; exact for the frame buffer.
-  std::size_t bytes = rgb_.size();
+  std::size_t bytes = rgb_.size() + resizer_.allocated_bytes();
   if (jpeg_) {
+    const int denom = dct_scale_denom(options_);
     bytes += MjpegDecoder::arena_bytes(
-        {options_.width, options_.height, options_.allow_progressive_jpeg, 1});
+        {options_.width, options_.height, options_.allow_progressive_jpeg, denom});
   }
-  if (remap_) bytes += static_cast<std::size_t>(remap_->width()) * remap_->height() * 8;
+  if (remap_) bytes += remap_->allocated_bytes();
   return bytes;
 }
 

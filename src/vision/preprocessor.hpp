@@ -65,7 +65,8 @@ class Preprocessor {
   static Result<Preprocessor> create(const PreprocessOptions& options);
 
   const PreprocessOptions& options() const { return options_; }
-  // Heap bytes create() allocated (tables, row buffers, frame buffers, JPEG arena).
+  // Heap bytes create() allocated for tables, row buffers, frame buffers and the JPEG arena
+  // (not counted: libjpeg's own few KiB for its decompressor object).
   std::size_t allocated_bytes() const;
 
   // `data`, `bytes`: one frame in the configured format (the driver buffer is read, never

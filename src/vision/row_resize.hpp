@@ -48,6 +48,8 @@ class RowResizer {
   int taps_y() const { return y_.taps; }
   // The instruction set of the passes in use ("avx2", "baseline").
   const char* isa() const { return passes_.isa; }
+  // Bytes of tables and row buffers allocated by create().
+  std::size_t allocated_bytes() const { return memory_.size(); }
 
   // Resizes the source that `fetch` produces into `dst`, whose size must be the spec's (the
   // caller checks; this is the per-frame path). Allocates nothing.

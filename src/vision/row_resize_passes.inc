@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // The two passes of RowResizer, written once and compiled once per instruction set
 // (row_resize_passes__baseline.cpp, row_resize_passes__avx2.cpp): the compiler vectorises the
-// vertical pass for each. No FMA is enabled anywhere, so every variant rounds each multiply and
-// each add the same way and gives the same bits. Included inside an anonymous namespace, so
+// vertical pass for each. The component is built without multiply-add contraction
+// (src/vision/CMakeLists.txt), so every variant rounds each multiply and each add the same way
+// and gives the same bits. Included inside an anonymous namespace, so
 // each file's copies stay its own.
 
 // Vertical pass with the tap count known at compile time: every output float is written once,

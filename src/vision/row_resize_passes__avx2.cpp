@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Compiled with -mavx2 (and without FMA: see row_resize_passes.inc); called only after
+// Compiled with -mavx2 (no FMA, no contraction: see row_resize_passes.inc); called only after
 // best_row_resize_passes() has seen AVX2 on this CPU.
 #include <cstddef>
 #include <cstdint>

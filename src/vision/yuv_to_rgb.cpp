@@ -98,7 +98,7 @@ void nv12_row_to_planes__scalar(const std::uint8_t* y_row, const std::uint8_t* u
 }
 
 YuvPlanarKernels yuv_planar_kernels(const YuvCoefficients& c) {
-#if defined(__SSE2__)
+  // The SIMD kernels multiply in int16 lanes: every coefficient must fit, b_u halved.
   const std::int32_t fits[] = {c.y_scale, c.r_v, c.g_u, c.g_v, c.b_u / 2, c.y_offset};
   bool ok = c.b_u % 2 == 0;
   for (std::int32_t v : fits) ok = ok && v >= 0 && v <= 32767;
@@ -107,9 +107,13 @@ YuvPlanarKernels yuv_planar_kernels(const YuvCoefficients& c) {
     return {"avx2", yuyv_row_to_planes__avx2, nv12_row_to_planes__avx2};
   }
 #endif
+#if defined(__SSE2__)
   if (ok) return {"sse2", yuyv_row_to_planes__sse2, nv12_row_to_planes__sse2};
 #endif
-  (void)c;
+#if defined(__aarch64__)
+  if (ok) return {"neon", yuyv_row_to_planes__neon, nv12_row_to_planes__neon};
+#endif
+  (void)ok;
   return {"scalar", yuyv_row_to_planes__scalar, nv12_row_to_planes__scalar};
 }
 

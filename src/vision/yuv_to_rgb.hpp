@@ -70,6 +70,14 @@ void nv12_row_to_planes__avx2(const std::uint8_t* y_row, const std::uint8_t* uv_
                               const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
                               std::uint8_t* b);
 #endif
+#if defined(__aarch64__)
+// NEON is part of aarch64, so these need no run-time check.
+void yuyv_row_to_planes__neon(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
+                              std::uint8_t* r, std::uint8_t* g, std::uint8_t* b);
+void nv12_row_to_planes__neon(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
+                              const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
+                              std::uint8_t* b);
+#endif
 
 struct YuvPlanarKernels {
   const char* isa;

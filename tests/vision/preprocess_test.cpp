@@ -54,6 +54,15 @@ struct Output {
   int w, h;
 };
 
+// Without libjpeg an MJPEG preprocessor cannot be made, and says why.
+TEST(Preprocessor, MjpegWithoutLibjpegSaysSo) {
+  if (MjpegDecoder::available()) GTEST_SKIP() << "this build has libjpeg";
+  Result<Preprocessor> p = Preprocessor::create(raw(PixelFormat::kMjpeg, 64, 32, 16, 8));
+  ASSERT_FALSE(p.is_ok());
+  EXPECT_EQ(p.status().code(), StatusCode::kUnsupported);
+  EXPECT_NE(p.status().message().find("PANONAV_WITH_IMAGE_IO"), std::string::npos);
+}
+
 TEST(Preprocessor, RejectsBadOptionsWithTheReason) {
   auto expect_error = [](const PreprocessOptions& o, const char* words) {
     Result<Preprocessor> p = Preprocessor::create(o);
@@ -97,7 +106,7 @@ TEST(Preprocessor, NoAllocationPerFrameInAnyFormat) {
     setups.push_back({o, noise(2000 * 320, 3)});
     o = raw(PixelFormat::kMjpeg, 70, 38, 32, 16);
     o.filter = f;
-    setups.push_back({o, jpeg});
+    if (MjpegDecoder::available()) setups.push_back({o, jpeg});
   }
   for (Setup& s : setups) {
     SCOPED_TRACE(pixel_format_name(s.options.format));
@@ -146,6 +155,7 @@ TEST(Preprocessor, ShortFramesFailAloneAndNameTheSizes) {
 }
 
 TEST(Preprocessor, BadJpegFramesFailAloneAndTheNextGoodOneDecodes) {
+  if (!MjpegDecoder::available()) GTEST_SKIP() << "built without libjpeg (PANONAV_WITH_IMAGE_IO)";
   const std::vector<std::uint8_t> jpeg = read_fixture("jpeg420.jpg");
   ASSERT_GT(jpeg.size(), 200u);
   Result<Preprocessor> p = Preprocessor::create(raw(PixelFormat::kMjpeg, 70, 38, 32, 16));
@@ -192,6 +202,7 @@ TEST(Preprocessor, BadJpegFramesFailAloneAndTheNextGoodOneDecodes) {
 // A camera-sized progressive JPEG keeps all its coefficients (about 6 bytes per pixel), more
 // than the baseline arena holds: it fails alone unless allow_progressive_jpeg sized the arena.
 TEST(Preprocessor, ProgressiveJpegNeedsItsOption) {
+  if (!MjpegDecoder::available()) GTEST_SKIP() << "built without libjpeg (PANONAV_WITH_IMAGE_IO)";
   const std::vector<std::uint8_t> progressive = read_fixture("jpeg_progressive_1920x960.jpg");
   const std::vector<std::uint8_t> baseline = read_fixture("jpeg_baseline_1920x960.jpg");
   ASSERT_FALSE(progressive.empty());
@@ -225,6 +236,7 @@ TEST(Preprocessor, ProgressiveJpegNeedsItsOption) {
 // fixtures (70 -> 35 -> 32 against 70 -> 32) the two filter footprints differ a lot relative to
 // the noise, so there the bound only says the picture is the same one.
 TEST(Preprocessor, JpegDctDownscaleIsCloseToTheFullDecode) {
+  if (!MjpegDecoder::available()) GTEST_SKIP() << "built without libjpeg (PANONAV_WITH_IMAGE_IO)";
   for (const char* name : {"jpeg420.jpg", "jpeg422.jpg", "jpeg_baseline_1920x960.jpg"}) {
     SCOPED_TRACE(name);
     const std::vector<std::uint8_t> jpeg = read_fixture(name);

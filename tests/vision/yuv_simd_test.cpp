@@ -37,6 +37,9 @@ std::vector<Variant> variants(const YuvCoefficients& c) {
     v.push_back({"avx2", {"avx2", yuyv_row_to_planes__avx2, nv12_row_to_planes__avx2}});
   }
 #endif
+#if defined(__aarch64__)
+  v.push_back({"neon", {"neon", yuyv_row_to_planes__neon, nv12_row_to_planes__neon}});
+#endif
   v.push_back({"selected", yuv_planar_kernels(c)});
   return v;
 }
