@@ -5,7 +5,9 @@
 //
 // Lifecycle: start() allocates every buffer the stream needs; next() and release() then do no
 // heap allocation on the success path and make no system call but the dequeue/queue of driver
-// buffers (and the poll that waits for them). stop() returns the buffers.
+// buffers (and the poll that waits for them). stop() returns the buffers. A Camera is used from
+// one thread at a time (the capture thread); a frame may be handed to another thread and
+// released from there only if the caller orders those calls itself.
 #pragma once
 
 #include <chrono>

@@ -366,7 +366,11 @@ Status V4l2Camera::requeue(std::uint32_t index) {
 bool V4l2Camera::usable(const v4l2_buffer& b) const {
   if ((b.flags & V4L2_BUF_FLAG_ERROR) != 0u) return false;
   if (b.bytesused > buffers_[b.index].length) return false;
-  if (format_.format == PixelFormat::kMjpeg) return b.bytesused > 0;
+  // format().max_frame_bytes is a promise (recordings size their records by it), so a JPEG
+  // larger than the driver's sizeimage is refused rather than handed out.
+  if (format_.format == PixelFormat::kMjpeg) {
+    return b.bytesused > 0 && b.bytesused <= format_.max_frame_bytes;
+  }
   // A short raw frame would be read past its end by the conversion.
   return b.bytesused >= format_.max_frame_bytes;
 }

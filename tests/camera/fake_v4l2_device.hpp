@@ -41,6 +41,7 @@ class FakeV4l2Device : public panonav::V4l2Sys {
                                {V4L2_PIX_FMT_MJPEG, {{1920, 1080}}}};
   int stride_pad = 0;     // extra bytes per row the driver adds
   int grant_buffers = 0;  // REQBUFS grants this many (0: as asked)
+  int buffer_extra = 0;   // buffers are this much longer than sizeimage (drivers round up)
   std::uint32_t timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
   std::int64_t frame_interval_ns = 33000000;
   bool auto_deliver = false;  // a frame arrives one interval into every poll wait that has none
@@ -388,7 +389,7 @@ class FakeV4l2Device : public panonav::V4l2Sys {
         grant_buffers > 0 ? static_cast<std::uint32_t>(grant_buffers) : r->count;
     for (std::uint32_t i = 0; i < n; ++i) {
       Buffer b;
-      b.memory.assign(sizeimage_, 0);
+      b.memory.assign(sizeimage_ + static_cast<std::size_t>(buffer_extra), 0);
       b.offset = i * 0x100000u;
       buffers_.push_back(std::move(b));
     }

@@ -293,6 +293,7 @@ TEST(V4l2Camera, ASizeTheDriverChangedIsRefusedUnlessAccepted) {
 
 TEST(V4l2Camera, MjpegFramesCarryTheirOwnSize) {
   FakeV4l2Device dev;
+  dev.buffer_extra = 4096;  // room in the buffer beyond the sizeimage the driver promised
   V4l2CameraOptions o;
   o.format = PixelFormat::kMjpeg;
   o.width = 1920;
@@ -306,6 +307,13 @@ TEST(V4l2Camera, MjpegFramesCarryTheirOwnSize) {
   ASSERT_TRUE(cam->next(&f, milliseconds(10)).is_ok());
   EXPECT_EQ(f.format, PixelFormat::kMjpeg);
   EXPECT_EQ(f.bytes_used, 12345u);
+  ASSERT_TRUE(cam->release(&f).is_ok());
+  // Larger than the sizeimage the driver promised: refused, and the older good frame comes out.
+  dev.deliver(1, 1000);
+  dev.deliver(1, 1920 * 1080 / 2 + 1);
+  ASSERT_TRUE(cam->next(&f, milliseconds(10)).is_ok());
+  EXPECT_EQ(f.bytes_used, 1000u);
+  EXPECT_EQ(cam->stats().errors, 1u);
 }
 
 TEST(V4l2Camera, PaddedRowsAreReportedAsTheStride) {
