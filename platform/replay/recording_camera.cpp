@@ -62,8 +62,14 @@ Result<std::unique_ptr<RecordingCamera>> RecordingCamera::open(const std::string
   PANONAV_RETURN_IF_ERROR(pread_all(fd, head.data(), have, 0, path));
   PANONAV_ASSIGN_OR_RETURN(cam->header_,
                            parse_recording_header(std::span(head.data(), have), path));
-  PANONAV_RETURN_IF_ERROR(
-      check_recording_size(cam->header_, static_cast<std::uint64_t>(st.st_size), path));
+  const auto file_bytes = static_cast<std::uint64_t>(st.st_size);
+  if (cam->header_.frame_count == kUnfinishedFrameCount && options.accept_unfinished) {
+    // What the writer got to disk before it died: every complete record (a partial last one,
+    // or an MJPEG frame whose padding was never reached, is left out).
+    cam->header_.frame_count = (file_bytes - kRecordingHeaderBytes) / cam->header_.record_bytes();
+  } else {
+    PANONAV_RETURN_IF_ERROR(check_recording_size(cam->header_, file_bytes, path));
+  }
   const std::uint64_t n = cam->header_.frame_count;
   if (n > 0) {
     // First and last records give how far time and sequence numbers move per loop pass.

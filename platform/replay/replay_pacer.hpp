@@ -17,6 +17,9 @@ enum class ReplayPacing : std::uint8_t {
 struct ReplayOptions {
   ReplayPacing pacing = ReplayPacing::kRealTime;
   bool loop = false;  // start again after the last frame instead of ending the stream
+  // Recordings only: play one whose frame count was never patched (the recorder died) up to
+  // its last complete record, instead of refusing it.
+  bool accept_unfinished = false;
 };
 
 class ReplayPacer {

@@ -20,9 +20,10 @@ namespace {
 constexpr const char* kRecordUsage =
     "panonav record --device /dev/videoN --frames K --out FILE "
     "[--format yuyv|nv12|rgb24|mjpeg] [--width W --height H] [--buffers N]";
-// A camera that sends nothing for this long, this many times in a row, is given up on.
-constexpr std::chrono::milliseconds kFrameTimeout{2000};
-constexpr int kMaxFailuresInARow = 5;
+// Short waits, so that Ctrl-C (whose EINTR the camera retries) ends the loop promptly; a camera
+// that fails this many waits in a row (10 s of nothing) is given up on.
+constexpr std::chrono::milliseconds kFrameTimeout{200};
+constexpr int kMaxFailuresInARow = 50;
 
 volatile std::sig_atomic_t g_interrupted = 0;
 

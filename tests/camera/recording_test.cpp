@@ -208,6 +208,26 @@ TEST(Recording, AnUnclosedRecordingIsRefusedSayingSo) {
   EXPECT_TRUE(contains(r.status().message(), p.string() + ": offset 40: frame count never"))
       << r.status().message();
   EXPECT_TRUE(contains(r.status().message(), "2 complete frames")) << r.status().message();
+
+  // Asked to, the reader plays the complete frames, also when the last record is cut short.
+  const auto frames = random_frames(3, 48, false, 1);
+  record(p, yuyv_padded(), frames, false);
+  std::vector<std::uint8_t> b = file_bytes(p);
+  b.resize(b.size() - 30);
+  put_file_bytes(p, b);
+  auto cam = RecordingCamera::open(p.string(), {ReplayPacing::kFastest, false, true});
+  ASSERT_TRUE(cam.is_ok()) << cam.status().to_string();
+  EXPECT_EQ((*cam)->header().frame_count, 2u);
+  ASSERT_TRUE((*cam)->start().is_ok());
+  for (int i = 0; i < 2; ++i) {
+    Frame fr;
+    ASSERT_TRUE((*cam)->next(&fr, milliseconds(0)).is_ok());
+    EXPECT_EQ(std::vector<std::uint8_t>(fr.data, fr.data + fr.bytes_used),
+              frames[static_cast<std::size_t>(i)].bytes);
+    ASSERT_TRUE((*cam)->release(&fr).is_ok());
+  }
+  Frame fr;
+  EXPECT_TRUE(is_camera_end_of_stream((*cam)->next(&fr, milliseconds(0))));
 }
 
 TEST(Recording, TruncationAndExtraBytesNameTheOffset) {
