@@ -168,6 +168,7 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
   const float robot_h = o.robot_height_m;
   const float min_h = o.min_obstacle_height_m;
   const float tol = o.floor_tolerance_m;
+  const float depth_err = o.depth_error_fraction;
   const float max_r = o.max_range_m;
   const std::uint8_t floor_label = o.floor_label;
   const std::uint8_t ceiling_label = o.ceiling_label;
@@ -205,9 +206,10 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
       const float z = tz + d * rz[p];
       if (z > robot_h) continue;
       int kind;  // 0 obstacle, 1 floor
+      const float tol_p = tol + depth_err * d * std::fabs(rz[p]);
       if (label == floor_label) {
-        kind = std::fabs(z) <= tol ? 1 : 0;
-      } else if (z >= min_h || z < -tol) {
+        kind = std::fabs(z) <= tol_p ? 1 : 0;
+      } else if (z >= min_h || z < -tol_p) {
         kind = 0;
       } else {
         continue;

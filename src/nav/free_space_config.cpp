@@ -49,6 +49,7 @@ constexpr FloatKey kFloatKeys[] = {
     {"min_obstacle_height", &FreeSpaceOptions::min_obstacle_height_m, 1.0f},
     {"robot_height", &FreeSpaceOptions::robot_height_m, 1.0f},
     {"floor_tolerance", &FreeSpaceOptions::floor_tolerance_m, 1.0f},
+    {"depth_error_fraction", &FreeSpaceOptions::depth_error_fraction, 1.0f},
     {"max_range", &FreeSpaceOptions::max_range_m, 1.0f},
     {"percentile", &FreeSpaceOptions::percentile, 1.0f},
     {"temporal_alpha", &FreeSpaceOptions::temporal_alpha, 1.0f},

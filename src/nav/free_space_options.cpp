@@ -37,6 +37,9 @@ Status validate(const FreeSpaceOptions& o) {
   }
   if (o.mount_height_m <= 0.0f) return invalid_argument("mount_height must be > 0");
   if (o.floor_tolerance_m < 0.0f) return invalid_argument("floor_tolerance must be >= 0");
+  if (!(o.depth_error_fraction >= 0.0f && o.depth_error_fraction <= 1.0f)) {
+    return invalid_argument("depth_error_fraction must be within 0..1");
+  }
   if (o.min_obstacle_height_m < 0.0f) return invalid_argument("min_obstacle_height must be >= 0");
   if (o.robot_height_m <= o.min_obstacle_height_m) {
     return invalid_argument("robot_height must be greater than min_obstacle_height");

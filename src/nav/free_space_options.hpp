@@ -33,12 +33,17 @@ struct FreeSpaceOptions {
   float min_obstacle_height_m = 0.05f;  // lower non-floor points are the floor's own clutter
   float robot_height_m = 1.0f;          // higher points cannot be hit
   float floor_tolerance_m = 0.05f;      // floor-labelled points further off z = 0 are obstacles
-  float max_range_m = 10.0f;            // free distances are capped here; obstacles beyond ignored
-  float percentile = 5.0f;              // in percent, 0..50: the low percentile of obstacle ranges
-  int min_valid_pixels = 20;            // fewer pixels with usable depth: unknown
-  int min_obstacle_pixels = 3;          // fewer obstacle points are speckle
-  int min_floor_pixels = 3;  // fewer floor points: no evidence of free space; also the free
-                             // distance is the min_floor_pixels-th farthest floor point
+  // The depth's expected relative error. A depth error e*d moves a point along its ray, so its
+  // height by e*d*|sin(elevation)|: the floor tolerance grows by that much per pixel. Without
+  // it, learned depth a few per cent off turns the floor under the robot (where rays are
+  // steep) into obstacles centimetres away. 0 treats depth as exact.
+  float depth_error_fraction = 0.2f;
+  float max_range_m = 10.0f;    // free distances are capped here; obstacles beyond ignored
+  float percentile = 5.0f;      // in percent, 0..50: the low percentile of obstacle ranges
+  int min_valid_pixels = 20;    // fewer pixels with usable depth: unknown
+  int min_obstacle_pixels = 3;  // fewer obstacle points are speckle
+  int min_floor_pixels = 3;     // fewer floor points: no evidence of free space; also the free
+                                // distance is the min_floor_pixels-th farthest floor point
 
   // Across frames: a growing range moves this fraction of the way per frame (shrinking ranges
   // and unknown are taken at once); 1 turns the filter off.

@@ -415,6 +415,41 @@ TEST(FreeSpace, BadOptionsAndSizesAreRefusedByName) {
   refused(nav::FreeSpaceOptions{}, "map size", 0, kH);
 }
 
+TEST(FreeSpace, DepthErrorFractionKeepsAScaledFloorFree) {
+  const Room room = asymmetric_room();
+  const Maps exact = render(room, Pose{}, kW, kH);
+  Maps far = exact;  // every depth 20 % too long: the floor appears 10 cm below z = 0
+  for (float& d : far.depth) d *= 1.2f;
+
+  nav::FreeSpaceOptions strict;
+  strict.depth_error_fraction = 0.0f;
+  nav::FreeSpace fs_strict = make(strict);
+  const SectorScan reference = run(fs_strict, exact);
+  const SectorScan broken = run(fs_strict, far);
+
+  nav::FreeSpaceOptions tolerant;
+  tolerant.depth_error_fraction = 0.25f;  // 5 cm + 0.25 * 1.2 * 0.5 m = 20 cm at the nadir
+  nav::FreeSpace fs_tolerant = make(tolerant);
+  const SectorScan exact_tolerant = run(fs_tolerant, exact);
+  const SectorScan far_tolerant = run(fs_tolerant, far);
+
+  int near_phantoms = 0;
+  for (int s = 0; s < 72; ++s) {
+    ASSERT_EQ(reference.sectors[s].state, SectorState::kObstacle) << "sector " << s;
+    // Without the allowance the floor under the robot becomes an obstacle close by.
+    if (broken.sectors[s].range_m < 0.5f * reference.sectors[s].range_m) ++near_phantoms;
+    // With it, exact depth gives the same walls, and scaled depth scaled walls.
+    EXPECT_EQ(exact_tolerant.sectors[s].state, SectorState::kObstacle);
+    EXPECT_NEAR(exact_tolerant.sectors[s].range_m, reference.sectors[s].range_m,
+                1e-5f * reference.sectors[s].range_m);
+    EXPECT_EQ(far_tolerant.sectors[s].state, SectorState::kObstacle);
+    EXPECT_NEAR(far_tolerant.sectors[s].range_m, 1.2f * reference.sectors[s].range_m,
+                1e-3f * reference.sectors[s].range_m)
+        << "sector " << s;
+  }
+  EXPECT_EQ(near_phantoms, 72);
+}
+
 TEST(FreeSpace, ComputeAllocatesNothing) {
   const Maps m = render(asymmetric_room(), Pose{}, kW, kH);
   nav::FreeSpaceOptions o;
