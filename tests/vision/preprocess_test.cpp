@@ -108,6 +108,13 @@ TEST(Preprocessor, NoAllocationPerFrameInAnyFormat) {
     o.filter = f;
     if (MjpegDecoder::available()) setups.push_back({o, jpeg});
   }
+  // Dual fisheye: the remap table and the whole-frame conversion it reads from.
+  const FisheyeCalibration rig{400, 200, {{99.5, 99.5, 95, 190}, {299.5, 99.5, 95, 190}}};
+  for (PixelFormat f : {PixelFormat::kRgb24, PixelFormat::kYuyv, PixelFormat::kNv12}) {
+    PreprocessOptions o = raw(f, 400, 200, 64, 32);
+    o.fisheye = rig;
+    setups.push_back({o, noise(400 * 200 * 3, 4)});
+  }
   for (Setup& s : setups) {
     SCOPED_TRACE(pixel_format_name(s.options.format));
     Result<Preprocessor> p = Preprocessor::create(s.options);
