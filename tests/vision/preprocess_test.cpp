@@ -206,6 +206,43 @@ TEST(Preprocessor, BadJpegFramesFailAloneAndTheNextGoodOneDecodes) {
   EXPECT_NE(s.message().find("70x38, expected 64x38"), std::string::npos) << s.message();
 }
 
+// UVC cameras send MJPEG without Huffman tables (no DHT segment), relying on the standard
+// tables of JPEG Annex K.3; PIL encodes with those same tables, so dropping its DHT segments
+// must decode to the very same image.
+TEST(Preprocessor, MjpegWithoutHuffmanTablesUsesTheStandardOnes) {
+  if (!MjpegDecoder::available()) GTEST_SKIP() << "built without libjpeg (PANONAV_WITH_IMAGE_IO)";
+  const std::vector<std::uint8_t> jpeg = read_fixture("jpeg422.jpg");
+  ASSERT_GT(jpeg.size(), 4u);
+  std::vector<std::uint8_t> stripped(jpeg.begin(), jpeg.begin() + 2);  // SOI
+  std::size_t at = 2;
+  int dropped = 0;
+  // Marker segments up to the start of scan: FF xx, then a big-endian length that counts itself.
+  while (at + 4 <= jpeg.size() && jpeg[at] == 0xFF && jpeg[at + 1] != 0xDA) {
+    const std::size_t len = (static_cast<std::size_t>(jpeg[at + 2]) << 8) | jpeg[at + 3];
+    ASSERT_LE(at + 2 + len, jpeg.size());
+    if (jpeg[at + 1] == 0xC4) {
+      ++dropped;
+    } else {
+      stripped.insert(stripped.end(), jpeg.begin() + static_cast<std::ptrdiff_t>(at),
+                      jpeg.begin() + static_cast<std::ptrdiff_t>(at + 2 + len));
+    }
+    at += 2 + len;
+  }
+  ASSERT_GT(dropped, 0);
+  stripped.insert(stripped.end(), jpeg.begin() + static_cast<std::ptrdiff_t>(at), jpeg.end());
+  Result<Preprocessor> p = Preprocessor::create(raw(PixelFormat::kMjpeg, 70, 38, 70, 38));
+  ASSERT_TRUE(p.is_ok());
+  Output want(70, 38), got(70, 38);
+  ASSERT_TRUE(p->process(jpeg.data(), jpeg.size(), want.view()).is_ok());
+  const std::uint64_t before = panonav::testing::allocation_count();
+  for (int i = 0; i < 2; ++i) {
+    const Status s = p->process(stripped.data(), stripped.size(), got.view());
+    ASSERT_TRUE(s.is_ok()) << s.to_string();
+  }
+  EXPECT_EQ(panonav::testing::allocation_count(), before);
+  EXPECT_EQ(got.floats, want.floats);
+}
+
 // A camera-sized progressive JPEG keeps all its coefficients (about 6 bytes per pixel), more
 // than the baseline arena holds: it fails alone unless allow_progressive_jpeg sized the arena.
 TEST(Preprocessor, ProgressiveJpegNeedsItsOption) {
