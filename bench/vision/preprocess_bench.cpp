@@ -198,8 +198,11 @@ int main(int argc, char** argv) {
   c.lens[0] = {479.5, 479.5, 470.0, 190.0};
   c.lens[1] = {1439.5, 479.5, 470.0, 190.0};
   fisheye.fisheye = c;
-  run("rgb24 dual fisheye -> 1920x960 -> 512x256", fisheye, rgb, frames, false);
+  run("rgb24 dual fisheye -> 1024x512 -> 512x256", fisheye, rgb, frames, false);
   fisheye.format = PixelFormat::kYuyv;
-  run("yuyv  dual fisheye -> 1920x960 -> 512x256", fisheye, yuyv, frames, false);
+  run("yuyv  dual fisheye -> 1024x512 -> 512x256", fisheye, yuyv, frames, false);
+  fisheye.format = PixelFormat::kRgb24;
+  fisheye.equirect_width = 1920;
+  run("rgb24 dual fisheye -> 1920x960 -> 512x256", fisheye, rgb, frames, false);
   return 0;
 }

@@ -147,28 +147,39 @@ Result<FisheyeRemap> FisheyeRemap::create(const FisheyeCalibration& c, int width
   }
   remap.width_ = width;
   remap.height_ = height;
+  remap.sensor_width_ = c.image_width;
   remap.coverage_ = static_cast<double>(seen) / static_cast<double>(n);
   remap.table_ = table;
   return remap;
 }
 
-void FisheyeRemap::remap_row(ImageView sensor, int v, std::uint8_t* out) const {
+void FisheyeRemap::remap(const std::uint8_t* sensor, std::size_t row_stride, std::size_t pixel,
+                         std::size_t channel, int v, std::uint8_t* out) const {
   const Entry* e = table_ + static_cast<std::size_t>(v) * width_;
   for (int u = 0; u < width_; ++u, ++e, out += kRgbChannels) {
     if (e->x == kNoData) {
       out[0] = out[1] = out[2] = 0;
       continue;
     }
-    const std::uint8_t* p = sensor.row(e->y) + static_cast<std::size_t>(e->x) * kRgbChannels;
-    const std::uint8_t* q = p + sensor.row_stride;
+    const std::uint8_t* p = sensor + static_cast<std::size_t>(e->y) * row_stride + e->x * pixel;
+    const std::uint8_t* q = p + row_stride;
     const std::uint32_t fx = e->fx, fy = e->fy;
     const std::uint32_t w00 = (256 - fx) * (256 - fy), w10 = fx * (256 - fy);
     const std::uint32_t w01 = (256 - fx) * fy, w11 = fx * fy;  // the four sum to 65536
-    for (int ch = 0; ch < kRgbChannels; ++ch) {
-      const std::uint32_t s = w00 * p[ch] + w10 * p[ch + 3] + w01 * q[ch] + w11 * q[ch + 3];
+    for (int ch = 0; ch < kRgbChannels; ++ch, p += channel, q += channel) {
+      const std::uint32_t s = w00 * p[0] + w10 * p[pixel] + w01 * q[0] + w11 * q[pixel];
       out[ch] = static_cast<std::uint8_t>((s + 32768) >> 16);
     }
   }
+}
+
+void FisheyeRemap::remap_row(ImageView sensor, int v, std::uint8_t* out) const {
+  remap(sensor.data, sensor.row_stride, kRgbChannels, 1, v, out);
+}
+
+void FisheyeRemap::remap_row_planar(const std::uint8_t* sensor, std::size_t row_stride, int v,
+                                    std::uint8_t* out) const {
+  remap(sensor, row_stride, 1, static_cast<std::size_t>(sensor_width_), v, out);
 }
 
 }  // namespace panonav::vision

@@ -58,6 +58,11 @@ class FisheyeRemap {
   // image size, RGB). Allocates nothing.
   void remap_row(ImageView sensor, int v, std::uint8_t* out) const;
 
+  // Same, from a sensor image whose rows are planes (image_width bytes of R, then G, then B;
+  // what the SIMD YUV converters write), `row_stride` bytes apart.
+  void remap_row_planar(const std::uint8_t* sensor, std::size_t row_stride, int v,
+                        std::uint8_t* out) const;
+
  private:
   // Top-left neighbour of the bilinear sample and the weights of its right and lower
   // neighbours in 1/256 (0..256); x == kNoData marks a pixel no lens sees.
@@ -66,8 +71,14 @@ class FisheyeRemap {
   };
   static constexpr std::uint16_t kNoData = 0xFFFF;
 
+  // The sampling loop for both layouts: `pixel` bytes between neighbours, `channel` between a
+  // pixel's R, G and B.
+  void remap(const std::uint8_t* sensor, std::size_t row_stride, std::size_t pixel,
+             std::size_t channel, int v, std::uint8_t* out) const;
+
   int width_ = 0;
   int height_ = 0;
+  int sensor_width_ = 0;
   double coverage_ = 0.0;
   const Entry* table_ = nullptr;
   AlignedBuffer memory_;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "vision/preprocessor.hpp"
 
+#include <algorithm>
 #include <string>
 #include <utility>
 
@@ -41,16 +42,18 @@ const std::uint8_t* fetch_nv12(void* context, int y, std::uint8_t* scratch) {
   return scratch;
 }
 
-// The remap reads the sensor image anywhere, so YUV frames are first converted whole, to
-// interleaved RGB like the other whole-frame sources.
+// The remap reads the sensor image anywhere, so YUV frames are first converted whole, each row
+// as three planes (the SIMD converters' layout), which the remap reads directly.
 void convert_whole(const FrameRows& f, PixelFormat format, int height, MutableImageView rgb) {
+  const auto w = static_cast<std::size_t>(f.width);
   for (int y = 0; y < height; ++y) {
     const std::uint8_t* row = f.data + static_cast<std::size_t>(y) * f.stride;
+    std::uint8_t* out = rgb.row(y);
     if (format == PixelFormat::kYuyv) {
-      yuyv_row_to_rgb(row, f.width, *f.coefficients, rgb.row(y));
+      f.kernels->yuyv(row, f.width, *f.coefficients, out, out + w, out + 2 * w);
     } else {
-      nv12_row_to_rgb(row, f.chroma + static_cast<std::size_t>(y / 2) * f.stride, f.width,
-                      *f.coefficients, rgb.row(y));
+      f.kernels->nv12(row, f.chroma + static_cast<std::size_t>(y / 2) * f.stride, f.width,
+                      *f.coefficients, out, out + w, out + 2 * w);
     }
   }
 }
@@ -58,6 +61,12 @@ void convert_whole(const FrameRows& f, PixelFormat format, int height, MutableIm
 const std::uint8_t* fetch_remap(void* context, int y, std::uint8_t* scratch) {
   const auto* f = static_cast<const FrameRows*>(context);
   f->remap->remap_row(f->rgb, y, scratch);
+  return scratch;
+}
+
+const std::uint8_t* fetch_remap_planar(void* context, int y, std::uint8_t* scratch) {
+  const auto* f = static_cast<const FrameRows*>(context);
+  f->remap->remap_row_planar(f->rgb.data, f->rgb.row_stride, y, scratch);
   return scratch;
 }
 
@@ -142,7 +151,7 @@ Status validate(const PreprocessOptions& o) {
     }
     if (o.equirect_width < 0 || o.equirect_width == 1 || o.equirect_width > (1 << 15)) {
       return invalid_argument(name + ": equirect_width " + std::to_string(o.equirect_width) +
-                              " must be 0 (the frame width) or in [2, 32768]");
+                              " must be 0 (automatic) or in [2, 32768]");
     }
   }
   return Status::ok();
@@ -200,7 +209,7 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
     rgb_h = resize_h = MjpegDecoder::output_height(jpeg_options);
   }
   if (o.fisheye) {
-    const int ew = o.equirect_width != 0 ? o.equirect_width : o.width;
+    const int ew = o.equirect_width != 0 ? o.equirect_width : std::min(o.width, 2 * o.target_width);
     PANONAV_ASSIGN_OR_RETURN(FisheyeRemap remap, FisheyeRemap::create(*o.fisheye, ew, ew / 2));
     p.remap_ = std::move(remap);
     resize_w = ew;
@@ -290,11 +299,12 @@ Status Preprocessor::process(const std::uint8_t* data, std::size_t bytes,
       break;
   }
   if (remap_) {
+    fetch = fetch_remap;
     if (o.format == PixelFormat::kYuyv || o.format == PixelFormat::kNv12) {
       convert_whole(f, o.format, o.height, whole);
       f.rgb = whole;
+      fetch = fetch_remap_planar;
     }
-    fetch = fetch_remap;
   }
   resizer_.run(fetch, &f, out);
   return Status::ok();

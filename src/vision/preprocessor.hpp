@@ -48,7 +48,8 @@ struct PreprocessOptions {
   int target_height = 256;
   PreprocessFilter filter = PreprocessFilter::kAuto;
   // Dual-fisheye input: remap to an equirectangular panorama of equirect_width x
-  // equirect_width / 2 (0: the frame width) before resizing.
+  // equirect_width / 2 before resizing. 0: twice the target width, at most the frame width
+  // (the remap samples bilinearly, so it oversamples by 2 and leaves the area filter the rest).
   std::optional<FisheyeCalibration> fisheye;
   int equirect_width = 0;
   bool allow_progressive_jpeg = false;  // see MjpegDecoderOptions

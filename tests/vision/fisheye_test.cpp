@@ -14,6 +14,7 @@
 #include "vision/fisheye_calibration.hpp"
 #include "vision/fisheye_remap.hpp"
 #include "vision/preprocessor.hpp"
+#include "vision/yuv_to_rgb.hpp"
 
 namespace panonav::vision {
 namespace {
@@ -244,6 +245,49 @@ TEST(FisheyeRemap, PreprocessorRemapsThenResizes) {
   // The calibration must be for the frame's size.
   o.width = 402;
   EXPECT_FALSE(Preprocessor::create(o).is_ok());
+}
+
+// A YUV frame takes the planar route (SIMD conversion of the whole frame, remap from planes);
+// it must give exactly what the RGB24 route gives on the same frame converted by the
+// interleaved scalar reference.
+TEST(FisheyeRemap, YuvFramesRemapLikeTheirRgbConversion) {
+  const FisheyeCalibration c = good();
+  std::vector<std::uint8_t> yuyv(400 * 200 * 2), nv12(400 * 300);
+  unsigned seed = 3;
+  for (auto* v : {&yuyv, &nv12}) {
+    for (auto& b : *v) {
+      seed = seed * 1664525u + 1013904223u;
+      b = static_cast<std::uint8_t>(seed >> 24);
+    }
+  }
+  const YuvCoefficients k = yuv_coefficients(YuvRange::kLimited);
+  for (PixelFormat f : {PixelFormat::kYuyv, PixelFormat::kNv12}) {
+    SCOPED_TRACE(pixel_format_name(f));
+    std::vector<std::uint8_t> rgb(400 * 200 * 3);
+    for (int y = 0; y < 200; ++y) {
+      if (f == PixelFormat::kYuyv) {
+        yuyv_row_to_rgb(&yuyv[y * 800], 400, k, &rgb[y * 1200]);
+      } else {
+        nv12_row_to_rgb(&nv12[y * 400], &nv12[400 * 200 + (y / 2) * 400], 400, k, &rgb[y * 1200]);
+      }
+    }
+    PreprocessOptions o;
+    o.width = 400;
+    o.height = 200;
+    o.target_width = 96;
+    o.target_height = 48;
+    o.fisheye = c;
+    o.format = PixelFormat::kRgb24;
+    Result<Preprocessor> want_p = Preprocessor::create(o);
+    o.format = f;
+    Result<Preprocessor> got_p = Preprocessor::create(o);
+    ASSERT_TRUE(want_p.is_ok() && got_p.is_ok());
+    std::vector<float> want(96 * 48 * 3), got(96 * 48 * 3);
+    ASSERT_TRUE(want_p->process(rgb.data(), rgb.size(), {want.data(), 96, 48, 288}).is_ok());
+    const std::vector<std::uint8_t>& frame = f == PixelFormat::kYuyv ? yuyv : nv12;
+    ASSERT_TRUE(got_p->process(frame.data(), frame.size(), {got.data(), 96, 48, 288}).is_ok());
+    EXPECT_EQ(got, want);
+  }
 }
 
 }  // namespace
