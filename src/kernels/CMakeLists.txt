@@ -10,7 +10,13 @@ set(panonav_kernels_sources
   reference/f32_maxpool3x3s2p1__scalar.cpp
   reference/f32_add__scalar.cpp
   reference/f32_normalize_rgb__scalar.cpp
-  reference/f32_argmax_u8__scalar.cpp)
+  reference/f32_argmax_u8__scalar.cpp
+  s8_conv2d_packed.cpp
+  s8_conv2d_run.cpp
+  s8_conv2d_ukernel__scalar.cpp
+  reference/s8_requant__scalar.cpp
+  reference/s8_conv2d__scalar.cpp
+  reference/s8_add__scalar.cpp)
 
 # Per-ISA files get their instruction-set flags alone; dispatch decides at run time whether
 # their functions may be called.
@@ -21,8 +27,17 @@ if(PANONAV_ARCH_X86)
     COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(x86/f32_conv2d_ukernel__avx512f.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+  list(APPEND panonav_kernels_sources x86/s8_conv2d_ukernel__avx2.cpp
+       x86/s8_conv2d_ukernel__avx512vnni.cpp)
+  set_source_files_properties(x86/s8_conv2d_ukernel__avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(x86/s8_conv2d_ukernel__avx512vnni.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni;-mavx2")
 elseif(PANONAV_ARCH_ARM64)
-  list(APPEND panonav_kernels_sources arm/f32_conv2d_ukernel__neon.cpp)
+  list(APPEND panonav_kernels_sources arm/f32_conv2d_ukernel__neon.cpp
+       arm/s8_conv2d_ukernel__neon.cpp arm/s8_conv2d_ukernel__neondot.cpp)
+  set_source_files_properties(arm/s8_conv2d_ukernel__neondot.cpp PROPERTIES
+    COMPILE_OPTIONS "-march=armv8.2-a+dotprod")
 endif()
 
 panonav_add_component(kernels ${panonav_kernels_sources})

@@ -5,6 +5,13 @@
 #include <cstdlib>
 #include <string>
 
+#if defined(__aarch64__) && defined(__linux__)
+#include <sys/auxv.h>  // getauxval: the kernel's record of the CPU's features
+#ifndef HWCAP_ASIMDDP
+#define HWCAP_ASIMDDP (1 << 20)
+#endif
+#endif
+
 namespace panonav::kernels {
 namespace {
 
@@ -104,6 +111,39 @@ std::span<const Isa> usable_isas() {
 
 Isa best_isa() {
   return usable_isas().front();
+}
+
+const char* isa_extension_name(IsaExtension ext) {
+  switch (ext) {
+    case IsaExtension::kNone:
+      return "none";
+    case IsaExtension::kAvx512Vnni:
+      return "avx512vnni";
+    case IsaExtension::kNeonDot:
+      return "neondot";
+  }
+  return "unknown";
+}
+
+bool isa_extension_usable(IsaExtension ext) {
+  switch (ext) {
+    case IsaExtension::kNone:
+      return true;
+    case IsaExtension::kAvx512Vnni:
+#if defined(__x86_64__)
+      return isa_usable(Isa::kAvx512) && __builtin_cpu_supports("avx512vnni") &&
+             __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+#else
+      return false;
+#endif
+    case IsaExtension::kNeonDot:
+#if defined(__aarch64__) && defined(__linux__)
+      return (getauxval(AT_HWCAP) & HWCAP_ASIMDDP) != 0;
+#else
+      return false;
+#endif
+  }
+  return false;
 }
 
 Result<Isa> selected_isa() {

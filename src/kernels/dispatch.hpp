@@ -31,6 +31,17 @@ std::span<const Isa> usable_isas();
 // The best usable ISA of this CPU (ignores PANONAV_ISA).
 Isa best_isa();
 
+// Optional extensions within an ISA that only the int8 kernels use. They do not change the
+// Isa list above (fp32 has no kernels for them): an int8 kernel tagged (isa, extension) runs
+// where both are usable, and the int8 choice falls back to the plain kernels of that ISA.
+enum class IsaExtension : std::uint8_t {
+  kNone,
+  kAvx512Vnni,  // x86-64 AVX-512 VNNI (vpdpbusd) with AVX-512BW and VL
+  kNeonDot,     // aarch64 dot-product instructions (sdot, FEAT_DotProd)
+};
+const char* isa_extension_name(IsaExtension ext);
+bool isa_extension_usable(IsaExtension ext);
+
 // best_isa(), unless the environment variable PANONAV_ISA names another: then that one if it is
 // usable, or an error that says why not (unknown name, not built for this architecture, or not
 // supported by this CPU). Call it at start-up and report the Status.

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: Apache-2.0
+// AVX-512 VNNI int8 micro-kernels (compiled with -mavx512f -mavx512bw -mavx512vl
+// -mavx512vnni; run only where dispatch found all four). vpdpbusd multiplies unsigned by
+// signed bytes and adds four products into an int32 lane with no intermediate saturation, so
+// inputs are read as x + 128 (x ^ 0x80) and packing folds -(z + 128) * sum(w) into the bias.
+// GCC 12 reports its own unmasked AVX-512 intrinsics (which start from _mm512_undefined) as
+// using uninitialized values once inlined here; the warning is false, so it is off for this
+// file alone.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include <immintrin.h>
+
+#include <cstring>
+
+#include "kernels/s8_conv2d_ukernel_body.hpp"
+
+namespace panonav::kernels {
+namespace {
+
+// round(p / 2^n), ties away from zero, per int64 lane, n in [31, 62]:
+// (p + 2^(n-1) - [p < 0]) >> n with AVX-512's arithmetic 64-bit shift.
+__m512i rounding_rshift(__m512i p, __m512i n) {
+  const __m512i one = _mm512_set1_epi64(1);
+  const __m512i half = _mm512_sllv_epi64(one, _mm512_sub_epi64(n, one));
+  const __m512i q = _mm512_add_epi64(_mm512_add_epi64(p, half), _mm512_srai_epi64(p, 63));
+  return _mm512_srav_epi64(q, n);
+}
+
+struct VnniTraits {
+  using Acc = __m512i;
+  using W = __m512i;
+  using X = __m512i;
+  static constexpr std::size_t kLanes = 16;
+  static constexpr std::size_t kGroup = 4;
+  static Acc load_bias(const std::int32_t* p) { return _mm512_loadu_si512(p); }
+  static W load_w(const std::int8_t* w) { return _mm512_loadu_si512(w); }
+  static X bcast(const std::int8_t* x) {
+    std::uint32_t v;
+    std::memcpy(&v, x, 4);
+    return _mm512_set1_epi32(static_cast<int>(v ^ 0x80808080u));
+  }
+  static X bcast_tail(const std::int8_t* x, int n) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, x, static_cast<std::size_t>(n));
+    return _mm512_set1_epi32(static_cast<int>(v ^ 0x80808080u));  // padded bytes meet w == 0
+  }
+  static Acc dot(Acc acc, X x, W w) { return _mm512_dpbusd_epi32(acc, x, w); }
+  static void store(std::int8_t* dst, Acc acc, const S8Conv2dMicroArgs& p, std::size_t c0,
+                    std::size_t n) {
+    const __mmask16 neg = _mm512_cmplt_epi32_mask(acc, _mm512_setzero_si512());
+    const __m512i m = _mm512_mask_blend_epi32(neg, _mm512_loadu_si512(p.multiplier + c0),
+                                              _mm512_loadu_si512(p.neg_multiplier + c0));
+    const __m512i sh = _mm512_mask_blend_epi32(neg, _mm512_loadu_si512(p.rshift + c0),
+                                               _mm512_loadu_si512(p.neg_rshift + c0));
+    const __m512i lo32 = _mm512_set1_epi64(0xffffffffLL);
+    const __m512i pe = _mm512_mul_epi32(acc, m);
+    const __m512i po = _mm512_mul_epi32(_mm512_srli_epi64(acc, 32), _mm512_srli_epi64(m, 32));
+    const __m512i ye = rounding_rshift(pe, _mm512_and_si512(sh, lo32));
+    const __m512i yo = rounding_rshift(po, _mm512_srli_epi64(sh, 32));
+    // Each result fits int32 (the real factor is below 1): keep the low halves.
+    __m512i y = _mm512_mask_blend_epi32(0xAAAA, ye, _mm512_slli_epi64(yo, 32));
+    y = _mm512_add_epi32(y, _mm512_set1_epi32(p.zero_point));
+    y = _mm512_max_epi32(y, _mm512_set1_epi32(p.qmin));
+    y = _mm512_min_epi32(y, _mm512_set1_epi32(p.qmax));
+    const __m128i b = _mm512_cvtepi32_epi8(y);
+    _mm_mask_storeu_epi8(dst, static_cast<__mmask16>((1u << n) - 1u), b);
+  }
+};
+
+}  // namespace
+
+// 32 zmm: 6 x 4 accumulators + 4 weight vectors + a broadcast.
+void s8_conv2d_ukernel_6x64c4__avx512vnni(const S8Conv2dMicroArgs& p) {
+  s8_conv2d_tile_dispatch<VnniTraits, 6, 4>(p);
+}
+
+void s8_conv2d_ukernel_12x32c4__avx512vnni(const S8Conv2dMicroArgs& p) {
+  s8_conv2d_tile_dispatch<VnniTraits, 12, 2>(p);
+}
+
+void s8_conv2d_ukernel_14x16c4__avx512vnni(const S8Conv2dMicroArgs& p) {
+  s8_conv2d_tile_dispatch<VnniTraits, 14, 1>(p);
+}
+
+}  // namespace panonav::kernels
