@@ -7,5 +7,6 @@ panonav_add_test(kernels_test
   s8_add_test.cpp
   s8_conv2d_reference_test.cpp
   s8_conv2d_test.cpp
+  s8_qsim_fixture_test.cpp
   s8_requant_test.cpp
   LINK panonav_kernels panonav_base)
