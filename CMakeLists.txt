@@ -19,6 +19,16 @@ option(PANONAV_BUILD_BENCHMARKS "Build the micro-benchmarks (Google Benchmark)" 
 option(PANONAV_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(PANONAV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PANONAV_LONG_TESTS "Register the long tests (published model at 512x256)" OFF)
+# The daemon's systemd integration (Type=notify, watchdog) is on wherever libsystemd is found.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(LIBSYSTEMD QUIET IMPORTED_TARGET libsystemd)
+endif()
+option(PANONAV_WITH_SYSTEMD "systemd readiness and watchdog for 'panonav run' (libsystemd)"
+       ${LIBSYSTEMD_FOUND})
+if(PANONAV_WITH_SYSTEMD AND NOT LIBSYSTEMD_FOUND)
+  message(FATAL_ERROR "PANONAV_WITH_SYSTEMD=ON but libsystemd was not found (apt-get install libsystemd-dev)")
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

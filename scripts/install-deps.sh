@@ -4,8 +4,8 @@
 # Usage: scripts/install-deps.sh [--cross] [--fuzz]
 set -euo pipefail
 pkgs=(cmake ninja-build g++ ccache pkg-config libgtest-dev googletest libbenchmark-dev
-      libpng-dev libjpeg-dev libcamera-dev python3-torch python3-numpy python3-pil can-utils
-      iproute2)
+      libpng-dev libjpeg-dev libcamera-dev libyaml-cpp-dev libsystemd-dev python3-torch
+      python3-numpy python3-pil can-utils iproute2)
 for arg in "$@"; do
   case "$arg" in
     --cross) pkgs+=(g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libnewlib-arm-none-eabi) ;;

@@ -1,9 +1,43 @@
 # SPDX-License-Identifier: Apache-2.0
-# The panonav program (subcommands). Installed as bin/panonav.
+# The daemon (pipeline, configuration, backends) as a library the tests link, and the panonav
+# program (subcommands), installed as bin/panonav.
+find_package(yaml-cpp QUIET)
+if(yaml-cpp_FOUND)
+  set(panonav_daemon_config daemon_config.cpp)
+else()
+  message(STATUS "yaml-cpp not found: 'panonav run' cannot read its configuration "
+                 "(install libyaml-cpp-dev)")
+  set(panonav_daemon_config daemon_config_disabled.cpp)
+endif()
+if(PANONAV_WITH_SYSTEMD)
+  set(panonav_daemon_systemd systemd_notify.cpp)
+else()
+  set(panonav_daemon_systemd systemd_notify_disabled.cpp)
+endif()
+
+add_library(panonav_daemon STATIC ${panonav_daemon_config} ${panonav_daemon_systemd}
+            latency_histogram.cpp perception.cpp pipeline.cpp daemon_backends.cpp realtime.cpp
+            overlay.cpp replay_frames.cpp)
+target_include_directories(panonav_daemon PUBLIC ${PROJECT_SOURCE_DIR}/src
+                           ${PROJECT_SOURCE_DIR}/platform ${PROJECT_SOURCE_DIR}/firmware_if)
+target_link_libraries(panonav_daemon PRIVATE panonav_warnings PUBLIC panonav)
+if(yaml-cpp_FOUND)
+  target_link_libraries(panonav_daemon PRIVATE yaml-cpp)
+endif()
+if(PANONAV_WITH_SYSTEMD)
+  target_link_libraries(panonav_daemon PRIVATE PkgConfig::LIBSYSTEMD)
+endif()
+if(TARGET panonav_libcamera)
+  target_link_libraries(panonav_daemon PRIVATE panonav_libcamera)
+  target_compile_definitions(panonav_daemon PRIVATE PANONAV_HAVE_LIBCAMERA)
+endif()
+
 add_executable(panonav_cli main.cpp cli_args.cpp cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp cmd_eval.cpp
-               cmd_record.cpp fma_peak.cpp)
+               cmd_record.cpp cmd_replay.cpp cmd_run.cpp fma_peak.cpp)
 set_target_properties(panonav_cli PROPERTIES OUTPUT_NAME panonav
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(panonav_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/platform)
-target_link_libraries(panonav_cli PRIVATE panonav panonav_warnings)
+# replay falls back to the test model of a source checkout while models/ has no demo model.
+target_compile_definitions(panonav_cli PRIVATE PANONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(panonav_cli PRIVATE panonav_daemon panonav panonav_warnings)
 install(TARGETS panonav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,8 @@ int cmd_bench(int argc, char** argv);
 int cmd_sectors(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
 int cmd_record(int argc, char** argv);
+int cmd_replay(int argc, char** argv);
+int cmd_run(int argc, char** argv);
 
 // Prints "panonav: <status>" to stderr and returns 1.
 int fail(const Status& status);

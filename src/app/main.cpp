@@ -28,13 +28,18 @@ int main(int argc, char** argv) {
       "  eval MODEL DIR [--json] [--threads N] [--limit N] [--sectors-config FILE]   accuracy on "
       "scenegen scenes\n"
       "  record --device /dev/videoN --frames K --out FILE [--format F] [--width W --height H]   "
-      "raw camera recording";
+      "raw camera recording\n"
+      "  replay [--model MODEL] [--frames DIR] --out OUTDIR [--threads N] [--config FILE]   "
+      "frames through the daemon's path: summaries, can.log, overlays\n"
+      "  run --config FILE [--check]   the daemon: camera -> sectors -> CAN";
   if (argc < 2) return usage(kUsage);
   if (std::strcmp(argv[1], "infer") == 0) return cmd_infer(argc, argv);
   if (std::strcmp(argv[1], "bench") == 0) return cmd_bench(argc, argv);
   if (std::strcmp(argv[1], "sectors") == 0) return cmd_sectors(argc, argv);
   if (std::strcmp(argv[1], "eval") == 0) return cmd_eval(argc, argv);
   if (std::strcmp(argv[1], "record") == 0) return cmd_record(argc, argv);
+  if (std::strcmp(argv[1], "replay") == 0) return cmd_replay(argc, argv);
+  if (std::strcmp(argv[1], "run") == 0) return cmd_run(argc, argv);
   if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
     std::printf("usage: %s\n", kUsage);
     return 0;

@@ -1,0 +1,296 @@
+// SPDX-License-Identifier: Apache-2.0
+// `panonav replay [--model MODEL] [--frames DIR] --out OUTDIR [--threads N] [--config FILE]`:
+// every frame of a folder through the daemon's per-frame path (preprocess, inference, sectors,
+// CAN encoding), one after the other so that none is dropped. Prints one line per frame,
+// writes OUTDIR/can.log (`candump -L` format: canplayer replays it onto a bus) and
+// OUTDIR/NNNNNN_overlay.png, and scores the sectors where a scene has ground truth.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "app/cli_args.hpp"
+#include "app/commands.hpp"
+#include "app/daemon_config.hpp"
+#include "app/latency_histogram.hpp"
+#include "app/overlay.hpp"
+#include "app/perception.hpp"
+#include "app/replay_frames.hpp"
+#include "eval/scene_meta.hpp"
+#include "eval/sector_errors.hpp"
+#include "replay/can_log_bus.hpp"
+#include "replay/can_scan_sender.hpp"
+#include "replay/image_file.hpp"
+#include "vision/preprocessor.hpp"
+
+namespace panonav::app {
+namespace {
+
+constexpr const char* kUsage =
+    "panonav replay [--model MODEL] [--frames DIR] --out OUTDIR [--threads N] [--config FILE]";
+constexpr const char* kDefaultModel = "models/demo-lite.safetensors";
+constexpr const char* kFallbackModel = "tests/fixtures/parity/tiny18/model.safetensors";
+constexpr const char* kDefaultFrames = "data/scenes";
+// Replayed frames are stamped as if they came at 30 frames per second.
+constexpr std::uint64_t kFrameNs = 33333333;
+
+bool exists(const std::string& p) {
+  std::error_code ec;
+  return std::filesystem::exists(p, ec);
+}
+
+// The default model is still being trained; until it is in models/, say so and take the tiny
+// test model, whose random weights exercise every stage but whose sectors mean nothing.
+Result<std::string> resolve_model(const Args& args, const std::optional<DaemonConfig>& config) {
+  if (args.has("model")) return args.get("model", "");
+  if (config && config->model.path != ModelConfig().path) return config->model.path;
+  if (exists(kDefaultModel)) return std::string(kDefaultModel);
+  for (const char* root : {".", PANONAV_SOURCE_DIR}) {
+    const std::string p = std::string(root) + "/" + kFallbackModel;
+    if (exists(p)) {
+      std::fprintf(stderr,
+                   "panonav replay: %s is not there yet (the demo model is still being "
+                   "trained); using the random-weight test model %s instead: every stage runs, "
+                   "but its depth, labels and sectors are meaningless. Pass --model FILE for a "
+                   "real one.\n",
+                   kDefaultModel, p.c_str());
+      return p;
+    }
+  }
+  return not_found(std::string(kDefaultModel) + " is missing (the demo model is still being " +
+                   "trained) and so is the fallback test model; pass --model FILE");
+}
+
+double bearing_deg(const SectorScan& scan, int i) {
+  double d = scan.centre_angle_rad(i) * 180.0 / std::numbers::pi;
+  if (d > 180.0) d -= 360.0;
+  return d;
+}
+
+// "nearest obstacle 1.17 m at -95.0 deg, free 12/72"
+std::string describe_scan(const SectorScan& scan) {
+  int nearest = -1, free = 0;
+  for (int i = 0; i < scan.count; ++i) {
+    const Sector& s = scan.sectors[static_cast<std::size_t>(i)];
+    if (s.state == SectorState::kFree) ++free;
+    if (s.state == SectorState::kObstacle &&
+        (nearest < 0 || s.range_m < scan.sectors[static_cast<std::size_t>(nearest)].range_m)) {
+      nearest = i;
+    }
+  }
+  char buf[160];
+  if (nearest >= 0) {
+    std::snprintf(buf, sizeof buf, "nearest obstacle %.2f m at %.1f deg, free %d/%d",
+                  scan.sectors[static_cast<std::size_t>(nearest)].range_m,
+                  bearing_deg(scan, nearest), free, scan.count);
+  } else {
+    std::snprintf(buf, sizeof buf, "no obstacle, free %d/%d", free, scan.count);
+  }
+  return buf;
+}
+
+// The scene's camera and the options its exact sectors were computed with override the
+// configuration, so that prediction and truth are computed alike (as `panonav eval` does).
+nav::FreeSpaceOptions with_scene(nav::FreeSpaceOptions o, const eval::SceneMeta& m) {
+  o.sectors = m.truth.count;
+  o.mount_height_m = static_cast<float>(m.camera_height_m);
+  o.pitch_rad = static_cast<float>(m.pitch_rad);
+  o.roll_rad = static_cast<float>(m.roll_rad);
+  o.min_obstacle_height_m = static_cast<float>(m.min_obstacle_height_m);
+  o.robot_height_m = static_cast<float>(m.robot_height_m);
+  o.max_range_m = static_cast<float>(m.max_range_m);
+  return o;
+}
+
+bool same_options(const nav::FreeSpaceOptions& a, const nav::FreeSpaceOptions& b) {
+  return a.sectors == b.sectors && a.mount_height_m == b.mount_height_m &&
+         a.pitch_rad == b.pitch_rad && a.roll_rad == b.roll_rad &&
+         a.min_obstacle_height_m == b.min_obstacle_height_m &&
+         a.robot_height_m == b.robot_height_m && a.max_range_m == b.max_range_m;
+}
+
+class Replayer {
+ public:
+  Replayer(Engine& engine, nav::FreeSpaceOptions base, CanScanSender& sender, std::string out)
+      : engine_(engine), base_(base), sender_(sender), out_(std::move(out)) {}
+
+  Status frame(std::size_t index, const ReplayFrame& f) {
+    PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, replay::read_image_file(f.image));
+    std::optional<eval::SceneMeta> meta;
+    if (!f.truth.empty()) {
+      PANONAV_ASSIGN_OR_RETURN(eval::SceneMeta m, eval::read_scene_meta(f.truth));
+      meta = std::move(m);
+    }
+    const nav::FreeSpaceOptions options = meta ? with_scene(base_, *meta) : base_;
+    PANONAV_RETURN_IF_ERROR(prepare(image, options));
+
+    // Timed: what the daemon does between getting a frame and its last CAN frame.
+    const auto t0 = std::chrono::steady_clock::now();
+    const int w = perception_->input_width(), h = perception_->input_height();
+    PANONAV_RETURN_IF_ERROR(
+        pre_->process(image.data(), image.row_stride() * static_cast<std::size_t>(image.height()),
+                      {input_.data(), w, h, static_cast<std::size_t>(w) * 3}));
+    SectorScan scan;
+    PANONAV_RETURN_IF_ERROR(perception_->run(input_.data(), scan));
+    scan.sequence = static_cast<std::uint32_t>(index);
+    scan.timestamp_ns = index * kFrameNs;
+    PANONAV_RETURN_IF_ERROR(sender_.send(scan));
+    const auto t1 = std::chrono::steady_clock::now();
+    const std::int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+    latency_.add(ns);
+    PANONAV_RETURN_IF_ERROR(sender_.send_status(0, static_cast<std::uint32_t>(ns / 1000000)));
+
+    char head[64];
+    std::snprintf(head, sizeof head, "[%zu] ", index);
+    std::string line(head);
+    line += f.name;
+    std::snprintf(head, sizeof head, ": %.1f ms, ", static_cast<double>(ns) * 1e-6);
+    line += head;
+    line += describe_scan(scan);
+    if (meta) PANONAV_RETURN_IF_ERROR(score(scan, *meta, &line));
+    std::printf("%s\n", line.c_str());
+
+    PANONAV_ASSIGN_OR_RETURN(vision::RgbImage canvas,
+                             vision::RgbImage::create(overlay_width(w, h), overlay_height(h)));
+    PANONAV_RETURN_IF_ERROR(draw_overlay(input_.data(), perception_->outputs(), scan,
+                                         options.max_range_m, canvas.mutable_view()));
+    char name[32];
+    std::snprintf(name, sizeof name, "/%06zu_overlay.png", index);
+    return replay::write_png_rgb(out_ + name, canvas.view());
+  }
+
+  void summary(std::size_t frames) const {
+    LatencyHistogram::Snapshot s;
+    latency_.snapshot(&s);
+    std::printf("%zu frames: latency p50 %.1f ms, p99 %.1f ms, max %.1f ms", frames,
+                s.percentile_ms(50), s.percentile_ms(99), s.max_ms);
+    if (scored_ > 0) {
+      std::printf("; sector error over %zu scenes: mean of medians %.3f m, mean %.3f m", scored_,
+                  median_sum_ / static_cast<double>(scored_),
+                  mean_sum_ / static_cast<double>(scored_));
+    }
+    std::printf("; CAN log and overlays in %s\n", out_.c_str());
+  }
+
+ private:
+  // (Re)builds what depends on the frame size and the sector options; not timed.
+  Status prepare(const vision::RgbImage& image, const nav::FreeSpaceOptions& options) {
+    if (!perception_ || !same_options(options, perception_->options())) {
+      PANONAV_ASSIGN_OR_RETURN(Perception p, Perception::create(engine_, options));
+      perception_.emplace(std::move(p));
+      input_.assign(static_cast<std::size_t>(p_w()) * p_h() * 3, 0.0f);
+    }
+    if (!pre_ || pre_->options().width != image.width() ||
+        pre_->options().height != image.height()) {
+      vision::PreprocessOptions po;
+      po.format = PixelFormat::kRgb24;
+      po.width = image.width();
+      po.height = image.height();
+      po.target_width = p_w();
+      po.target_height = p_h();
+      PANONAV_ASSIGN_OR_RETURN(vision::Preprocessor pre, vision::Preprocessor::create(po));
+      pre_.emplace(std::move(pre));
+    }
+    return Status::ok();
+  }
+  int p_w() const { return perception_->input_width(); }
+  int p_h() const { return perception_->input_height(); }
+
+  Status score(const SectorScan& scan, const eval::SceneMeta& meta, std::string* line) {
+    if (meta.truth.count != scan.count) {
+      return invalid_argument("ground truth has " + std::to_string(meta.truth.count) +
+                              " sectors but the scan has " + std::to_string(scan.count));
+    }
+    PANONAV_ASSIGN_OR_RETURN(eval::SectorErrors errors,
+                             eval::SectorErrors::create(static_cast<std::size_t>(scan.count)));
+    PANONAV_RETURN_IF_ERROR(errors.add(scan, meta.truth, meta.max_range_m));
+    const eval::SectorMetrics m = errors.result();
+    char buf[96];
+    std::snprintf(buf, sizeof buf, ", sector error median %.3f m mean %.3f m", m.median_m,
+                  m.mean_m);
+    *line += buf;
+    if (m.count > 0) {
+      median_sum_ += m.median_m;
+      mean_sum_ += m.mean_m;
+      ++scored_;
+    }
+    return Status::ok();
+  }
+
+  Engine& engine_;
+  nav::FreeSpaceOptions base_;
+  CanScanSender& sender_;
+  std::string out_;
+  std::optional<Perception> perception_;
+  std::optional<vision::Preprocessor> pre_;
+  std::vector<float> input_;
+  LatencyHistogram latency_;
+  std::size_t scored_ = 0;
+  double median_sum_ = 0, mean_sum_ = 0;
+};
+
+}  // namespace
+
+int cmd_replay(int argc, char** argv) {
+  auto args = Args::parse(argc, argv, 2, {"model", "frames", "out", "threads", "config"}, {});
+  if (!args) return fail(args.status());
+  if (!args->positional().empty() || !args->has("out")) return usage(kUsage);
+  std::optional<DaemonConfig> config;
+  if (args->has("config")) {
+    auto c = read_daemon_config(args->get("config", ""));
+    if (!c) return fail(c.status());
+    config = std::move(*c);
+  }
+  const DaemonConfig settings = config ? *config : DaemonConfig{};
+  auto threads = args->get_int("threads", settings.model.threads, 1, 256);
+  if (!threads) return fail(threads.status());
+  auto model_path = resolve_model(*args, config);
+  if (!model_path) return fail(model_path.status());
+  auto frames = list_replay_frames(args->get("frames", kDefaultFrames));
+  if (!frames) return fail(frames.status());
+  const std::string out = args->get("out", "");
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) return fail(io_error("cannot create output folder '" + out + "': " + ec.message()));
+
+  auto model = Model::load(*model_path);
+  if (!model) return fail(model.status());
+  EngineOptions eo;
+  eo.threads = *threads;
+  eo.isa = settings.model.isa;
+  auto engine = Engine::create(*model, eo);
+  if (!engine) return fail(engine.status());
+
+  // A fresh log each run: the writer appends.
+  const std::string log_path = out + "/can.log";
+  std::filesystem::remove(log_path, ec);
+  auto bus = CanLogBus::create_writer(log_path, settings.can.interface);
+  if (!bus) return fail(bus.status());
+  CanScanSenderOptions so;
+  so.base_id = settings.can.base_id;
+  so.fd = settings.can.fd;
+  CanScanSender sender(*bus, so);
+
+  std::printf("replay: %zu frames from %s, model %s (%dx%d, %d thread(s), %s)\n", frames->size(),
+              args->get("frames", kDefaultFrames).c_str(), model_path->c_str(),
+              model->config().input_w, model->config().input_h, engine->threads(),
+              engine->isa_name());
+  Replayer replayer(*engine, settings.free_space, sender, out);
+  for (std::size_t i = 0; i < frames->size(); ++i) {
+    const Status s = replayer.frame(i, (*frames)[i]);
+    if (!s.is_ok()) return fail(Status(s.code(), (*frames)[i].image + ": " + s.message()));
+  }
+  if (Status s = sender.send_stop(); !s.is_ok()) return fail(s);
+  if (Status s = bus->flush(); !s.is_ok()) return fail(s);
+  replayer.summary(frames->size());
+  return 0;
+}
+
+}  // namespace panonav::app

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+// The daemon's one configuration file (YAML, docs/CONFIG.md lists every key): camera, model,
+// mount and sectors (nav::FreeSpaceOptions), CAN, health limits, logging and real-time
+// settings. Every key is optional (the default stands); an unknown key, a repeated key or a
+// value of the wrong type or range is an error naming the key's path, e.g.
+//   panonav.yaml: can.base_id: expected an integer 0..0x7FF, got "x"
+// Load-time only: parsing allocates.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "nav/free_space_options.hpp"
+#include "panonav/pixel_format.hpp"
+#include "panonav/status.hpp"
+#include "vision/preprocessor.hpp"
+
+namespace panonav::app {
+
+enum class CameraBackend : std::uint8_t { kV4l2, kLibcamera, kReplay, kRecording };
+const char* camera_backend_name(CameraBackend backend);
+
+struct CameraConfig {
+  CameraBackend backend = CameraBackend::kV4l2;
+  // v4l2: the device path; libcamera: the camera id ("" = the first); replay: a folder of
+  // PNG/JPEG frames; recording: a raw recording file.
+  std::string device = "/dev/video0";
+  PixelFormat format = PixelFormat::kYuyv;  // v4l2 and libcamera
+  int width = 1920;
+  int height = 960;
+  int buffers = 4;
+  int timeout_ms = 500;  // no frame for this long is a camera fault
+  // Replay backends only.
+  bool loop = false;
+  bool realtime_pacing = true;  // false: as fast as the pipeline takes frames
+  double fps = 30.0;            // image folders without a timestamps file
+  vision::PreprocessFilter filter = vision::PreprocessFilter::kAuto;
+};
+
+struct ModelConfig {
+  std::string path = "models/demo-lite.safetensors";
+  int threads = 2;                 // engine threads, including the inference thread itself
+  std::string precision = "fp32";  // must be what the weight file holds
+  std::string isa;                 // "" = the best this CPU runs
+};
+
+enum class CanBackend : std::uint8_t { kSocketCan, kLog };
+
+struct CanConfig {
+  CanBackend backend = CanBackend::kSocketCan;
+  std::string interface = "can0";  // SocketCAN interface; the interface name in a log
+  std::string log_path;            // backend log: candump -L file the frames are appended to
+  std::uint32_t base_id = 0x300;
+  bool fd = false;
+  int queue_frames = 1024;  // SocketCAN transmit queue
+  // Sends that keep failing for longer than this raise the bus fault (0: the first failure).
+  int tx_timeout_ms = 50;
+  double status_hz = 10.0;  // heartbeat rate
+};
+
+struct HealthConfig {
+  int latency_budget_ms = 0;  // camera-to-CAN latency above this sets the latency bit; 0: off
+  int stall_ms = 2000;        // no scan sent for this long: latency bit, systemd watchdog starves
+};
+
+struct LoggingConfig {
+  double stats_period_s = 10.0;  // 0: no statistics lines
+};
+
+struct RealtimeConfig {
+  bool mlockall = false;
+  int sched_fifo_priority = 0;    // 0: normal scheduling; 1..99: SCHED_FIFO at this priority
+  std::vector<int> cpu_affinity;  // empty: any CPU
+};
+
+struct DaemonConfig {
+  CameraConfig camera;
+  ModelConfig model;
+  nav::FreeSpaceOptions free_space;  // from the mount and sectors sections
+  CanConfig can;
+  HealthConfig health;
+  LoggingConfig logging;
+  RealtimeConfig realtime;
+};
+
+// Parses YAML `text`; `name` (usually the path) prefixes every error.
+Result<DaemonConfig> parse_daemon_config(std::string_view text, const std::string& name);
+
+// Reads and parses the file at `path`.
+Result<DaemonConfig> read_daemon_config(const std::string& path);
+
+// False when the build has no yaml-cpp (the parsers then answer Unsupported).
+bool daemon_config_available();
+
+}  // namespace panonav::app

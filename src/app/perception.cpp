@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "app/perception.hpp"
+
+#include <cstddef>
+
+namespace panonav::app {
+
+Result<Perception> Perception::create(Engine& engine, const nav::FreeSpaceOptions& options) {
+  const FredsnetConfig& c = engine.config();
+  if (options.floor_label >= c.num_classes || options.ceiling_label >= c.num_classes) {
+    return invalid_argument("sectors: floor_label " + std::to_string(options.floor_label) +
+                            " / ceiling_label " + std::to_string(options.ceiling_label) +
+                            " outside the model's " + std::to_string(c.num_classes) + " classes");
+  }
+  PANONAV_ASSIGN_OR_RETURN(nav::FreeSpace fs,
+                           nav::FreeSpace::create(options, c.input_w, c.input_h));
+  return Perception(engine, std::move(fs));
+}
+
+Status Perception::run(const float* input, SectorScan& out) {
+  PANONAV_RETURN_IF_ERROR(engine_->run(input, 0, &outputs_));
+  const auto w = static_cast<std::size_t>(outputs_.width);
+  return free_space_.compute({outputs_.depth, outputs_.width, outputs_.height, w},
+                             {outputs_.labels, outputs_.width, outputs_.height, w}, out);
+}
+
+}  // namespace panonav::app

@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: Apache-2.0
+# The daemon: configuration, pipeline (end to end, faults, allocations, the soak) and the
+# replay / run commands. It needs src/app, which is built with PANONAV_BUILD_CLI.
+if(NOT TARGET panonav_daemon)
+  return()
+endif()
+panonav_add_test(daemon_test config_test.cpp latency_histogram_test.cpp newest_slot_test.cpp
+                 pipeline_test.cpp pipeline_fault_test.cpp LINK panonav_daemon)
+target_link_libraries(daemon_test PRIVATE panonav_firmware_if)
+panonav_add_test(daemon_alloc_test pipeline_alloc_test.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp LINK panonav_daemon)
+if(PANONAV_WITH_IMAGE_IO)
+  panonav_add_test(daemon_cli_test daemon_cli_test.cpp LINK panonav_daemon)
+  target_link_libraries(daemon_cli_test PRIVATE panonav_firmware_if)
+  target_compile_definitions(daemon_cli_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
+  add_dependencies(daemon_cli_test panonav_cli)
+endif()
+if(PANONAV_LONG_TESTS)
+  panonav_add_test(daemon_soak_test pipeline_soak_test.cpp
+                   ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp LINK panonav_daemon)
+endif()

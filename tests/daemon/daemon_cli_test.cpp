@@ -1,0 +1,256 @@
+// SPDX-License-Identifier: Apache-2.0
+// The commands as a user runs them: `panonav replay` over the sample scenes (a summary line
+// per frame that agrees with the CAN log, a log that can-utils reads, overlays of the promised
+// size) and `panonav run` (a bad configuration refused with its key, SIGTERM and SIGINT ending
+// in the stop scan as the last frame and exit status 0).
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/run_command.hpp"
+#include "daemon/test_bus.hpp"
+#include "daemon/test_scenes.hpp"
+#include "replay/can_log_bus.hpp"
+#include "replay/image_file.hpp"
+
+extern char** environ;
+
+namespace panonav_test {
+namespace {
+
+const std::string kBin = PANONAV_CLI_PATH;
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("panonav_daemon_cli_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::vector<panonav::CanFrame> read_log(const std::string& path, int* bad) {
+  std::ifstream in(path);
+  std::vector<panonav::CanFrame> frames;
+  std::string line;
+  *bad = 0;
+  while (std::getline(in, line)) {
+    auto f = panonav::parse_candump_line(line);
+    if (f.is_ok()) {
+      frames.push_back(*f);
+    } else {
+      ++*bad;
+    }
+  }
+  return frames;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(ReplayCli, SummariesLogAndOverlays) {
+  const std::string out = temp_dir("replay");
+  const auto r =
+      panonav::testing::run_command(kBin + " replay --model " + kTinyModel + " --frames " +
+                                    kScenes + " --out " + out + " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+
+  // One line per frame: index, name, latency, nearest obstacle, free count, sector error.
+  const std::regex line_re(
+      R"(^\[(\d+)\] (\d{6}_rgb\.png): ([0-9.]+) ms, (nearest obstacle ([0-9.]+) m at (-?[0-9.]+) deg|no obstacle), free (\d+)/(\d+), sector error median ([0-9.]+) m mean ([0-9.]+) m$)");
+  std::vector<std::smatch> rows;
+  std::vector<std::string> lines = lines_of(r.out);
+  for (const std::string& l : lines) {
+    std::smatch m;
+    if (std::regex_match(l, m, line_re)) rows.push_back(m);
+  }
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kSceneCount)) << r.out;
+
+  int bad = 0;
+  const std::vector<panonav::CanFrame> frames = read_log(out + "/can.log", &bad);
+  EXPECT_EQ(bad, 0);
+  const Decoded d = decode(frames);
+  EXPECT_EQ(d.rejected, 0);
+  ASSERT_EQ(d.scans.size(), static_cast<std::size_t>(kSceneCount) + 1);
+  EXPECT_EQ(d.statuses.size(), static_cast<std::size_t>(kSceneCount));
+  EXPECT_TRUE(d.events.back().is_scan && is_stop(d.events.back().scan));
+  for (int i = 0; i < kSceneCount; ++i) {
+    const std::smatch& m = rows[static_cast<std::size_t>(i)];
+    EXPECT_EQ(std::stoi(m[1]), i);
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d_rgb.png", i);
+    EXPECT_EQ(m[2].str(), name);
+    // The line and the log agree: free count, sector count, the nearest obstacle and where.
+    const panonav_can_scan& s = d.scans[static_cast<std::size_t>(i)];
+    int free = 0, nearest = -1;
+    for (int k = 0; k < s.header.count; ++k) {
+      if (s.sectors[k].state == PANONAV_CAN_STATE_FREE) ++free;
+      if (s.sectors[k].state == PANONAV_CAN_STATE_OBSTACLE &&
+          (nearest < 0 || s.sectors[k].range_cm < s.sectors[nearest].range_cm)) {
+        nearest = k;
+      }
+    }
+    EXPECT_EQ(std::stoi(m[7]), free);
+    EXPECT_EQ(std::stoi(m[8]), s.header.count);
+    if (nearest >= 0) {
+      ASSERT_TRUE(m[5].matched) << m[0];
+      EXPECT_NEAR(std::stod(m[5]), s.sectors[nearest].range_cm / 100.0, 0.0051) << m[0];
+      // Equal ranges may tie; the bearing is one of a sector centre.
+      const double bearing = std::stod(m[6]);
+      const double step = 360.0 / s.header.count;
+      EXPECT_NEAR(std::remainder(bearing, step), 0.0, 0.051) << m[0];
+    }
+    const double median = std::stod(m[9]);
+    EXPECT_TRUE(std::isfinite(median) && median >= 0 && median <= 10.0) << m[0];
+
+    auto overlay = panonav::replay::read_image_file(out + "/" + std::string(name).substr(0, 6) +
+                                                    "_overlay.png");
+    ASSERT_TRUE(overlay.is_ok()) << overlay.status().to_string();
+    EXPECT_EQ(overlay->width(), 128 + 2 * 64);  // the tiny model's 128 x 64, plus the plot
+    EXPECT_EQ(overlay->height(), 2 * 64);
+  }
+  EXPECT_NE(r.out.find("8 frames: latency p50 "), std::string::npos) << r.out;
+
+  // can-utils reads it: log2asc converts every frame.
+  const auto asc =
+      panonav::testing::run_command("log2asc -I " + out + "/can.log -O " + out + "/can.asc can0");
+  ASSERT_EQ(asc.code, 0) << asc.out;
+  std::ifstream a(out + "/can.asc");
+  int data_lines = 0;
+  for (std::string l; std::getline(a, l);) {
+    if (l.find(" Rx ") != std::string::npos) ++data_lines;
+  }
+  EXPECT_EQ(data_lines, static_cast<int>(frames.size()));
+}
+
+TEST(ReplayCli, CanplayerReplaysTheLog) {
+  const int s = socket(PF_CAN, SOCK_RAW, 1);
+  if (s < 0) GTEST_SKIP() << "no CAN sockets here (canplayer needs one even for stdout=)";
+  close(s);
+  const std::string out = temp_dir("canplayer");
+  const auto r = panonav::testing::run_command(kBin + " replay --model " + kTinyModel +
+                                               " --frames " + kScenes + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto play =
+      panonav::testing::run_command("canplayer -t -I " + out + "/can.log stdout=can0");
+  ASSERT_EQ(play.code, 0) << play.out;
+  int bad = 0;
+  EXPECT_EQ(lines_of(play.out).size(), read_log(out + "/can.log", &bad).size());
+}
+
+TEST(ReplayCli, MissingFramesFolderIsAClearError) {
+  const auto r =
+      panonav::testing::run_command(kBin + " replay --model " + kTinyModel +
+                                    " --frames /nonexistent --out " + temp_dir("missing"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("/nonexistent: no such folder of frames"), std::string::npos) << r.out;
+}
+
+TEST(RunCli, BadConfigIsRefusedWithItsKey) {
+  const std::string dir = temp_dir("badconfig");
+  std::ofstream(dir + "/bad.yaml") << "can:\n  base_id: x\n";
+  const auto r = panonav::testing::run_command(kBin + " run --config " + dir + "/bad.yaml");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("bad.yaml: can.base_id: expected an integer 0x0..0x7FC, got \"x\""),
+            std::string::npos)
+      << r.out;
+  const auto ok = panonav::testing::run_command(
+      kBin + " run --check --config " + std::string(PANONAV_SOURCE_DIR) + "/config/panonav.yaml");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
+TEST(RunCli, PrecisionMustMatchTheWeights) {
+  const std::string dir = temp_dir("precision");
+  std::ofstream(dir + "/p.yaml") << "camera: {backend: replay, device: " << kScenes << "}\n"
+                                 << "model: {path: " << kTinyModel << ", precision: int8}\n"
+                                 << "can: {backend: log, log_path: " << dir << "/can.log}\n";
+  const auto r = panonav::testing::run_command(kBin + " run --config " + dir + "/p.yaml");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("model.precision: the configuration says int8"), std::string::npos) << r.out;
+}
+
+// Starts `panonav run`, waits for scans in the log, sends `sig`, and checks the ending.
+void run_and_signal(int sig, const std::string& name) {
+  const std::string dir = temp_dir(name);
+  const std::string frames = dir + "/frames";
+  std::filesystem::create_directories(frames);
+  for (int i = 0; i < kSceneCount; ++i) {
+    std::filesystem::copy_file(
+        scene_path(i, "_rgb.png"),
+        frames + "/" + std::filesystem::path(scene_path(i, "_rgb.png")).filename().string());
+  }
+  const std::string log = dir + "/can.log";
+  std::ofstream(dir + "/run.yaml")
+      << "camera: {backend: replay, device: " << frames << ", loop: true, fps: 30}\n"
+      << "model: {path: " << kTinyModel << ", threads: 1}\n"
+      << "can: {backend: log, log_path: " << log << ", status_hz: 20}\n"
+      << "logging: {stats_period_s: 0.2}\n";
+  const std::string out_path = dir + "/stderr.txt";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  const std::string config = dir + "/run.yaml";
+  std::vector<char*> argv = {const_cast<char*>(kBin.c_str()), const_cast<char*>("run"),
+                             const_cast<char*>("--config"), const_cast<char*>(config.c_str()),
+                             nullptr};
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, kBin.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  // Wait for a few scans (headers at base+1 = 0x301) to be on their way.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (;;) {
+    int bad = 0;
+    std::size_t headers = 0;
+    for (const panonav::CanFrame& f : read_log(log, &bad)) headers += f.id == 0x301 ? 1 : 0;
+    if (headers >= 5 || std::chrono::steady_clock::now() > until) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(kill(pid, sig), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  std::ifstream err(out_path);
+  const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  EXPECT_NE(text.find(sig == SIGINT ? "SIGINT: stopping" : "SIGTERM: stopping"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("stats "), std::string::npos) << "statistics are logged: " << text;
+
+  int bad = 0;
+  const Decoded d = decode(read_log(log, &bad));
+  EXPECT_EQ(bad, 0);
+  EXPECT_EQ(d.rejected, 0);
+  ASSERT_GE(d.scans.size(), 6u);
+  ASSERT_FALSE(d.events.empty());
+  EXPECT_TRUE(d.events.back().is_scan && is_stop(d.events.back().scan))
+      << "the stop scan must be the last frame";
+  for (std::size_t i = 0; i + 1 < d.scans.size(); ++i) EXPECT_FALSE(is_stop(d.scans[i]));
+}
+
+TEST(RunCli, SigtermSendsTheStopScanLastAndExitsZero) {
+  run_and_signal(SIGTERM, "sigterm");
+}
+TEST(RunCli, SigintSendsTheStopScanLastAndExitsZero) {
+  run_and_signal(SIGINT, "sigint");
+}
+
+}  // namespace
+}  // namespace panonav_test
