@@ -54,9 +54,10 @@ struct PreprocessOptions {
   int equirect_width = 0;
   bool allow_progressive_jpeg = false;  // see MjpegDecoderOptions
   // MJPEG only, not with fisheye: let libjpeg decode at 1/2, 1/4 or 1/8 size (the smallest
-  // that still has at least the target's width and height) before the resize. About twice as
-  // fast for 1920x960 -> 512x256; the scaled IDCT is a low-pass filter of its own, so the
-  // result is close to, but not the same as, the full decode's (docs/CAMERA.md).
+  // that still has at least the target's width and height) before the resize. About a quarter
+  // faster for 1920x960 -> 512x256 (entropy decoding, which it cannot skip, dominates); the
+  // scaled IDCT is a low-pass filter of its own, so the result is close to, but not the same
+  // as, the full decode's (docs/CAMERA.md).
   bool mjpeg_dct_downscale = false;
 };
 
@@ -74,6 +75,7 @@ class Preprocessor {
   // written or kept). `out`: target_width x target_height, row stride >= target_width * 3
   // floats. Errors: InvalidArgument for a wrong output view or an MJPEG frame of another size,
   // DataLoss for a short buffer or a corrupt or truncated JPEG. A good frame allocates nothing.
+  // Writes the preprocessor's row buffers, so one call at a time per Preprocessor.
   Status process(const std::uint8_t* data, std::size_t bytes, MutableFloatImageView out);
 
   // Bytes a raw frame must have at least: the last row may stop at its last pixel.
