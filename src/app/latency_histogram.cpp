@@ -57,7 +57,14 @@ LatencyHistogram::Snapshot LatencyHistogram::Snapshot::diff(const Snapshot& earl
     d.bins[i] = bins[i] - earlier.bins[i];
     d.count += d.bins[i];
   }
-  d.max_ms = max_ms;
+  // The interval's own maximum to a bin's resolution (the exact one is known only overall).
+  d.max_ms = 0;
+  for (int i = kBins - 1; i >= 0; --i) {
+    if (d.bins[static_cast<std::size_t>(i)] != 0) {
+      d.max_ms = std::min(upper_edge_ms(i), max_ms);
+      break;
+    }
+  }
   return d;
 }
 

@@ -21,7 +21,9 @@ class LatencyHistogram {
   struct Snapshot {
     std::array<std::uint64_t, kBins> bins{};
     std::uint64_t count = 0;
-    double max_ms = 0;  // over everything added so far, not just a diff's interval
+    // Exact over everything added so far; for a diff(), the upper edge of the interval's
+    // highest bin (never above the exact maximum).
+    double max_ms = 0;
 
     // The p-th percentile (0 < p <= 100) in ms, 0 with no samples.
     double percentile_ms(double p) const;

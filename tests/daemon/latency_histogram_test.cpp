@@ -62,6 +62,14 @@ TEST(LatencyHistogram, DiffGivesOnlyTheInterval) {
   EXPECT_NEAR(d.percentile_ms(50), 30.0, 0.11);  // the upper edge of its 0.1 ms bin
   EXPECT_NEAR(b.percentile_ms(50), 10.0, 0.11);
   EXPECT_EQ(LatencyHistogram::Snapshot{}.percentile_ms(50), 0.0);
+  // The interval's maximum is its own, not the run's.
+  h.add(90'000'000);
+  LatencyHistogram::Snapshot c, e;
+  h.snapshot(&c);
+  for (int i = 0; i < 5; ++i) h.add(12'000'000);
+  h.snapshot(&e);
+  EXPECT_NEAR(e.diff(c).max_ms, 12.0, 0.11);
+  EXPECT_NEAR(e.max_ms, 90.0, 1e-9);
 }
 
 }  // namespace

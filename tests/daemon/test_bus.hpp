@@ -45,6 +45,21 @@ class RecordingCanBus : public panonav::CanBus {
   std::atomic<std::size_t> count_{0};
 };
 
+// A bus that only counts what it is sent: for runs too long to keep every frame.
+class CountingCanBus : public panonav::CanBus {
+ public:
+  panonav::Status send(const panonav::CanFrame& frame) override {
+    last_id.store(frame.id, std::memory_order_relaxed);
+    sent.fetch_add(1, std::memory_order_relaxed);
+    return panonav::Status::ok();
+  }
+  panonav::Result<panonav::CanFrame> receive(std::chrono::milliseconds) override {
+    return panonav::not_found("test bus: nothing");
+  }
+  std::atomic<std::uint64_t> sent{0};
+  std::atomic<std::uint32_t> last_id{0};
+};
+
 // What a receiver made of the frames, in order.
 struct Event {
   bool is_scan = false;
