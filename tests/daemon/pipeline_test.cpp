@@ -201,10 +201,11 @@ TEST_F(PipelineTest, SlowInferenceTakesTheNewestFrameAndCountsTheOverwritten) {
 TEST_F(PipelineTest, HeartbeatsComeAtTheConfiguredRate) {
   MockCamera mock(MockCamera::rgb24(kSceneW, kSceneH));
   mock.timeout_when_done = true;  // a silent camera: heartbeats must go on regardless
+  PacedCamera cam(mock, std::chrono::milliseconds(1));  // each timeout takes its 30 ms
   RecordingCanBus bus(100000);
   auto o = options();
   o.status_hz = 100;
-  auto p = Pipeline::create(mock, *perception_, bus, o);
+  auto p = Pipeline::create(cam, *perception_, bus, o);
   ASSERT_TRUE(p.is_ok());
   ASSERT_TRUE((*p)->start().is_ok());
   const auto t0 = std::chrono::steady_clock::now();
