@@ -69,8 +69,9 @@ Layout layout(const Conv2dShape& s, const S8Conv2dUkernel& k) {
   return l;
 }
 
-// Relative cost: padded multiply-accumulates (the last block computes only the vectors it
-// needs), plus per-tile overhead (pointer table, requantisation) that small tiles pay more.
+// Relative cost: the multiply-accumulates a kernel performs, padding included (pixels up to
+// whole tiles, the last block's channels up to whole vectors, input channels up to whole
+// groups). Ties go to the kernel listed first, the one measured fastest.
 double ukernel_cost(const Conv2dShape& s, const S8Conv2dUkernel& k) {
   const double pixels = static_cast<double>(s.out_h) * s.out_w;
   const double tiles = std::ceil(pixels / k.mr);
@@ -79,10 +80,7 @@ double ukernel_cost(const Conv2dShape& s, const S8Conv2dUkernel& k) {
   const double width = full * k.nr + (rem + k.lanes - 1) / k.lanes * k.lanes;
   const double reduction =
       static_cast<double>(s.kh) * s.kw * ((s.cin + k.group - 1) / k.group) * k.group;
-  const double vectors_per_step = static_cast<double>(k.nr) / k.lanes;
-  // Each step loads nr/lanes weight vectors and broadcasts mr inputs for mr * nr/lanes dots.
-  const double step_overhead = 1.0 / k.mr + 1.0 / vectors_per_step;
-  return tiles * k.mr * width * reduction * (1.0 + 0.5 * step_overhead) / k.lanes;
+  return tiles * k.mr * width * reduction;
 }
 
 bool in_int8(std::int32_t v) {

@@ -28,7 +28,7 @@ struct ScalarTraits {
   static X bcast(const std::int8_t* x) { return load_w(x); }
   static X bcast_tail(const std::int8_t* x, int n) {
     Group g{};
-    std::memcpy(g.v, x, static_cast<std::size_t>(n));
+    for (int e = 0; e < n; ++e) g.v[e] = x[e];
     return g;
   }
   static Acc dot(Acc acc, X x, W w) {

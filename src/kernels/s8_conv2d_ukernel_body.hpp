@@ -49,22 +49,26 @@ void s8_conv2d_tile(const S8Conv2dMicroArgs& p) {
       for (std::size_t j = 0; j < NV; ++j) wv[j] = T::load_w(w + j * kL * kG);
 #pragma GCC unroll 16
       for (std::size_t i = 0; i < M; ++i) {
-        const X x = T::bcast(a[i] + g * kG);
+        const X x = T::bcast(a[i]);
+        a[i] += kG;
 #pragma GCC unroll 8
         for (std::size_t j = 0; j < NV; ++j) acc[i][j] = T::dot(acc[i][j], x, wv[j]);
       }
       w += p.w_group_stride;
     }
-    if (rem > 0) {
-      W wv[NV];
+  }
+  // The partial last group of input channels in a pass of its own, so that the main loop
+  // above stays simple enough for every accumulator to live in a register.
+  for (std::size_t t = 0; rem > 0 && t < p.n_taps; ++t) {
+    const std::int8_t* w = p.w + t * p.w_tap_stride + full * p.w_group_stride;
+    W wv[NV];
 #pragma GCC unroll 8
-      for (std::size_t j = 0; j < NV; ++j) wv[j] = T::load_w(w + j * kL * kG);
+    for (std::size_t j = 0; j < NV; ++j) wv[j] = T::load_w(w + j * kL * kG);
 #pragma GCC unroll 16
-      for (std::size_t i = 0; i < M; ++i) {
-        const X x = T::bcast_tail(a[i] + full * kG, rem);
+    for (std::size_t i = 0; i < M; ++i) {
+      const X x = T::bcast_tail(p.a[t * M + i] + full * kG, rem);
 #pragma GCC unroll 8
-        for (std::size_t j = 0; j < NV; ++j) acc[i][j] = T::dot(acc[i][j], x, wv[j]);
-      }
+      for (std::size_t j = 0; j < NV; ++j) acc[i][j] = T::dot(acc[i][j], x, wv[j]);
     }
   }
 

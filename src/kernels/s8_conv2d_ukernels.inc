@@ -12,12 +12,11 @@ PANONAV_S8_CONV2D_UKERNEL(Isa::kAvx2, IsaExtension::kNone, 4, 16, 8, 2, 0,
                           s8_conv2d_ukernel_4x16c2__avx2)
 PANONAV_S8_CONV2D_UKERNEL(Isa::kAvx2, IsaExtension::kNone, 8, 8, 8, 2, 0,
                           s8_conv2d_ukernel_8x8c2__avx2)
-PANONAV_S8_CONV2D_UKERNEL(Isa::kAvx512, IsaExtension::kAvx512Vnni, 6, 64, 16, 4, 128,
-                          s8_conv2d_ukernel_6x64c4__avx512vnni)
-PANONAV_S8_CONV2D_UKERNEL(Isa::kAvx512, IsaExtension::kAvx512Vnni, 12, 32, 16, 4, 128,
-                          s8_conv2d_ukernel_12x32c4__avx512vnni)
+// Earlier wins ties of s8_conv2d_choose's cost (padded work): 14x16 measured fastest.
 PANONAV_S8_CONV2D_UKERNEL(Isa::kAvx512, IsaExtension::kAvx512Vnni, 14, 16, 16, 4, 128,
                           s8_conv2d_ukernel_14x16c4__avx512vnni)
+PANONAV_S8_CONV2D_UKERNEL(Isa::kAvx512, IsaExtension::kAvx512Vnni, 8, 32, 16, 4, 128,
+                          s8_conv2d_ukernel_8x32c4__avx512vnni)
 #endif
 
 #if defined(__aarch64__)

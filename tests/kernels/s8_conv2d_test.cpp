@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -205,6 +206,16 @@ TEST(S8Conv2d, IdenticalBitsForEveryThreadCount) {
   c.in_zp = -3;
   c.out_zp = 4;
   for (int threads = 1; threads <= 4; ++threads) EXPECT_EQ(check_case(c, 5000, threads), 0);
+}
+
+// Names the kernels this run covers (qemu's -cpu max, for instance, adds the dot product).
+TEST(S8Conv2d, UsableKernelsIncludeThePortableOne) {
+  bool scalar = false;
+  for (const S8Conv2dUkernel* k : usable_ukernels()) {
+    std::printf("usable: %s\n", k->name);
+    scalar = scalar || k->isa == Isa::kScalar;
+  }
+  EXPECT_TRUE(scalar);
 }
 
 TEST(S8Conv2d, ChooseFollowsTheIsaAndNeverFails) {

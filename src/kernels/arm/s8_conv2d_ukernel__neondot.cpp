@@ -26,9 +26,11 @@ struct NeonDotTraits {
     return vreinterpretq_s8_s32(vdupq_n_s32(v));
   }
   static X bcast_tail(const std::int8_t* x, int n) {
-    std::int32_t v = 0;
-    std::memcpy(&v, x, static_cast<std::size_t>(n));
-    return vreinterpretq_s8_s32(vdupq_n_s32(v));
+    // Fixed-size copies: a memcpy of a run-time length would be a library call per pixel.
+    std::uint32_t v = static_cast<std::uint8_t>(x[0]);
+    if (n > 1) v |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(x[1])) << 8;
+    if (n > 2) v |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(x[2])) << 16;
+    return vreinterpretq_s8_u32(vdupq_n_u32(v));
   }
   static Acc dot(Acc acc, X x, W w) { return vdotq_s32(acc, w, x); }
   static void store(std::int8_t* dst, Acc acc, const S8Conv2dMicroArgs& p, std::size_t c0,
