@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -186,9 +187,27 @@ TEST(RunCli, PrecisionMustMatchTheWeights) {
   EXPECT_NE(r.out.find("model.precision: the configuration says int8"), std::string::npos) << r.out;
 }
 
-// Starts `panonav run`, waits for scans in the log, sends `sig`, and checks the ending.
-void run_and_signal(int sig, const std::string& name) {
+// Starts `panonav run`, waits for scans in the log, sends `sig`, and checks the ending. With
+// `notify`, the daemon runs as under systemd (NOTIFY_SOCKET, WATCHDOG_USEC) and what it told
+// the socket is returned, one message per line.
+std::string run_and_signal(int sig, const std::string& name, bool notify = false) {
   const std::string dir = temp_dir(name);
+  int sock = -1;
+  const std::string sock_path = dir + "/notify.sock";
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) env_text.emplace_back(*e);
+  if (notify) {
+    sock = socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", sock_path.c_str());
+    EXPECT_EQ(bind(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    env_text.push_back("NOTIFY_SOCKET=" + sock_path);
+    env_text.push_back("WATCHDOG_USEC=200000");
+  }
+  std::vector<char*> env;
+  for (std::string& e : env_text) env.push_back(e.data());
+  env.push_back(nullptr);
   const std::string frames = dir + "/frames";
   std::filesystem::create_directories(frames);
   for (int i = 0; i < kSceneCount; ++i) {
@@ -212,7 +231,8 @@ void run_and_signal(int sig, const std::string& name) {
                              const_cast<char*>("--config"), const_cast<char*>(config.c_str()),
                              nullptr};
   pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, kBin.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  EXPECT_EQ(posix_spawn(&pid, kBin.c_str(), &fa, nullptr, argv.data(), env.data()), 0);
+  if (pid == 0) return "";
   posix_spawn_file_actions_destroy(&fa);
   // Wait for a few scans (headers at base+1 = 0x301) to be on their way.
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -223,12 +243,23 @@ void run_and_signal(int sig, const std::string& name) {
     if (headers >= 5 || std::chrono::steady_clock::now() > until) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  ASSERT_EQ(kill(pid, sig), 0);
+  // Long enough for several 100 ms watchdog pings (half of WATCHDOG_USEC).
+  if (notify) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(kill(pid, sig), 0);
   int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_EQ(waitpid(pid, &status, 0), pid);
+  std::string told;
+  if (sock >= 0) {
+    char buf[512];
+    for (ssize_t n; (n = recv(sock, buf, sizeof buf, 0)) > 0;) {
+      told.append(buf, static_cast<std::size_t>(n));
+      told += '\n';
+    }
+    close(sock);
+  }
   std::ifstream err(out_path);
   const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
-  ASSERT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_TRUE(WIFEXITED(status)) << text;
   EXPECT_EQ(WEXITSTATUS(status), 0) << text;
   EXPECT_NE(text.find(sig == SIGINT ? "SIGINT: stopping" : "SIGTERM: stopping"), std::string::npos)
       << text;
@@ -238,11 +269,14 @@ void run_and_signal(int sig, const std::string& name) {
   const Decoded d = decode(read_log(log, &bad));
   EXPECT_EQ(bad, 0);
   EXPECT_EQ(d.rejected, 0);
-  ASSERT_GE(d.scans.size(), 6u);
-  ASSERT_FALSE(d.events.empty());
-  EXPECT_TRUE(d.events.back().is_scan && is_stop(d.events.back().scan))
-      << "the stop scan must be the last frame";
+  EXPECT_GE(d.scans.size(), 6u);
+  EXPECT_FALSE(d.events.empty());
+  if (!d.events.empty()) {
+    EXPECT_TRUE(d.events.back().is_scan && is_stop(d.events.back().scan))
+        << "the stop scan must be the last frame";
+  }
   for (std::size_t i = 0; i + 1 < d.scans.size(); ++i) EXPECT_FALSE(is_stop(d.scans[i]));
+  return told;
 }
 
 TEST(RunCli, SigtermSendsTheStopScanLastAndExitsZero) {
@@ -251,6 +285,23 @@ TEST(RunCli, SigtermSendsTheStopScanLastAndExitsZero) {
 TEST(RunCli, SigintSendsTheStopScanLastAndExitsZero) {
   run_and_signal(SIGINT, "sigint");
 }
+
+#ifdef PANONAV_WITH_SYSTEMD
+// As systemd runs it (Type=notify, WatchdogSec=): ready once running, watchdog pings while
+// scans go out, stopping on the signal.
+TEST(RunCli, TellsSystemdReadyWatchdogAndStopping) {
+  const std::string told = run_and_signal(SIGTERM, "notify", true);
+  EXPECT_EQ(told.rfind("READY=1\nSTATUS=running: camera replay", 0), 0u) << told;
+  std::size_t pings = 0;
+  for (std::size_t at = told.find("WATCHDOG=1"); at != std::string::npos;
+       at = told.find("WATCHDOG=1", at + 1)) {
+    ++pings;
+  }
+  EXPECT_GE(pings, 2u) << told;
+  EXPECT_NE(told.find("STOPPING=1"), std::string::npos) << told;
+  EXPECT_GT(told.find("STOPPING=1"), told.rfind("WATCHDOG=1")) << told;
+}
+#endif
 
 }  // namespace
 }  // namespace panonav_test
