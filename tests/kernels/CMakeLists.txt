@@ -10,3 +10,9 @@ panonav_add_test(kernels_test
   s8_qsim_fixture_test.cpp
   s8_requant_test.cpp
   LINK panonav_kernels panonav_base)
+
+# Its own binary: kernels_test replaces operator new for the fp32 allocation test.
+panonav_add_test(s8_conv2d_alloc_test
+  s8_conv2d_alloc_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+  LINK panonav_kernels panonav_base)
