@@ -156,6 +156,26 @@ TEST(ReplayCli, CanplayerReplaysTheLog) {
   EXPECT_EQ(lines_of(play.out).size(), read_log(out + "/can.log", &bad).size());
 }
 
+TEST(ReplayCli, PlainFolderWithoutGroundTruth) {
+  const std::string dir = temp_dir("plain");
+  std::filesystem::create_directories(dir + "/frames");
+  std::filesystem::copy_file(scene_path(1, "_rgb.png"), dir + "/frames/b.png");
+  std::filesystem::copy_file(scene_path(0, "_rgb.png"), dir + "/frames/a.png");
+  const auto r =
+      panonav::testing::run_command(kBin + " replay --model " + kTinyModel + " --frames " + dir +
+                                    "/frames --out " + dir + "/out");
+  ASSERT_EQ(r.code, 0) << r.out;
+  // Name order, no sector error without a scene JSON.
+  const std::regex line_re(R"(^\[(\d)\] ([ab])\.png: [0-9.]+ ms, .*free \d+/72$)");
+  std::vector<std::string> names;
+  for (const std::string& l : lines_of(r.out)) {
+    std::smatch m;
+    if (std::regex_match(l, m, line_re)) names.push_back(m[2]);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"a", "b"})) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/000001_overlay.png"));
+}
+
 TEST(ReplayCli, MissingFramesFolderIsAClearError) {
   const auto r =
       panonav::testing::run_command(kBin + " replay --model " + kTinyModel +
