@@ -6,8 +6,10 @@
 // GCC 12 reports its own unmasked AVX-512 intrinsics (which start from _mm512_undefined) as
 // using uninitialized values once inlined here; the warning is false, so it is off for this
 // file alone.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include <immintrin.h>
 
