@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Sets up a fresh machine, builds panonav and runs the main job on the shipped sample frames.
+# Sets up a fresh machine, builds panonav and runs the main job: the shipped sample frames
+# (data/scenes) through the shipped demo model (models/demo-lite.safetensors) to free-space
+# sectors and CAN frames, with the daemon's own code path (`panonav replay`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPANONAV_BUILD_CLI=ON
 cmake --build build -j"$(nproc)" --target panonav_cli
-model=${PANONAV_MODEL:-tests/fixtures/parity/tiny18/model.safetensors}
-for image in data/*.png; do
-  name=$(basename "$image" .png)
-  build/panonav infer "$model" "$image" --out "out/demo/$name" --threads "$(nproc)"
-done
+build/panonav replay --model "${PANONAV_MODEL:-models/demo-lite.safetensors}" \
+  --frames "${PANONAV_FRAMES:-data/scenes}" --out out/replay --threads "$(nproc)"
