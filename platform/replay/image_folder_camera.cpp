@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
 #include <system_error>
 
 #include "replay/image_file.hpp"
@@ -17,6 +18,14 @@ bool is_image_name(const std::filesystem::path& p) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
+}
+
+// scenegen folders keep each frame's ground truth beside it (NNNNNN_depth.png,
+// NNNNNN_labels.png); only NNNNNN_rgb.png is a camera frame there.
+bool is_scene_frame_name(const std::string& name) {
+  constexpr const char* kSuffix = "_rgb.png";
+  const std::size_t n = std::char_traits<char>::length(kSuffix);
+  return name.size() > n && name.compare(name.size() - n, n, kSuffix) == 0;
 }
 
 std::string size_text(int w, int h) {
@@ -50,6 +59,13 @@ Result<std::unique_ptr<ImageFolderCamera>> ImageFolderCamera::open(ImageFolderOp
     }
   }
   if (cam->files_.empty()) return not_found(folder + ": no .png, .jpg or .jpeg files");
+  if (std::any_of(cam->files_.begin(), cam->files_.end(), [](const std::string& f) {
+        return is_scene_frame_name(std::filesystem::path(f).filename().string());
+      })) {
+    std::erase_if(cam->files_, [](const std::string& f) {
+      return !is_scene_frame_name(std::filesystem::path(f).filename().string());
+    });
+  }
   // Byte order of the names, so that frame_000010 follows frame_000009 (zero-padded numbers).
   std::sort(cam->files_.begin(), cam->files_.end());
   const std::size_t n = cam->files_.size();

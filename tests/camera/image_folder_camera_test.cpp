@@ -92,6 +92,27 @@ TEST(ImageFolderCamera, ReplaysFramesInNameOrderWithTheirPixelsAndTimestamps) {
   EXPECT_TRUE(is_camera_end_of_stream((*cam)->next(&fr, milliseconds(0))));
 }
 
+TEST(ImageFolderCamera, InAScenegenFolderOnlyTheRgbImagesAreFrames) {
+  const fs::path d = temp_dir();
+  for (int i = 0; i < 2; ++i) {
+    const std::string base = "00000" + std::to_string(i);
+    write_frame(d / (base + "_rgb.png"), 4, 2, static_cast<std::uint8_t>(10 + i));
+    write_frame(d / (base + "_depth.png"), 4, 2, 99);
+    write_frame(d / (base + "_labels.png"), 4, 2, 99);
+    write_text(d / (base + ".json"), "{}");
+  }
+  auto cam = ImageFolderCamera::open(fastest(d));
+  ASSERT_TRUE(cam.is_ok()) << cam.status().to_string();
+  ASSERT_EQ((*cam)->files().size(), 2u);
+  ASSERT_TRUE((*cam)->start().is_ok());
+  for (int i = 0; i < 2; ++i) {
+    Frame fr;
+    ASSERT_TRUE((*cam)->next(&fr, milliseconds(0)).is_ok());
+    EXPECT_EQ(fr.data[0], 10 + i);
+    ASSERT_TRUE((*cam)->release(&fr).is_ok());
+  }
+}
+
 TEST(ImageFolderCamera, WithoutTimestampsFramesAreOneFrameRateApartAndLoop) {
   const fs::path d = temp_dir();
   write_frame(d / "a.png", 4, 2, 10);
