@@ -2,10 +2,10 @@
 // Camera that replays a folder of equirectangular PNG or JPEG frames, in the byte order of their
 // file names, as RGB24 frames. Capture times come from an optional timestamps file
 // (timestamps_file.hpp: one per frame) or are spaced 1/fps apart from 0. In a scenegen folder
-// (any *_rgb.png present) only the *_rgb.png images are frames, not the ground truth beside them. Every frame must have
-// the size of the first. This backend decodes each frame when next() is called, which
-// allocates: it is for offline replay and tests; use a raw recording (recording_camera.hpp)
-// where the per-frame path must not allocate.
+// (any *_rgb.png present) only the *_rgb.png images are frames, not the ground truth beside them.
+// Every frame must have the size of the first. This backend decodes each frame when next() is
+// called, which allocates: it is for offline replay and tests; use a raw recording
+// (recording_camera.hpp) where the per-frame path must not allocate.
 #pragma once
 
 #include <cstdint>
