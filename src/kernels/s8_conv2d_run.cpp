@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/conv2d_task_range.hpp"
 #include "kernels/s8_conv2d_packed.hpp"
 #include "kernels/s8_conv2d_ukernel.hpp"
 
@@ -57,16 +58,12 @@ void s8_conv2d_run(const PackedS8Conv2d& packed, const S8Conv2dArgs& args,
   assert(task >= 0 && task < tasks.count());
   const Conv2dShape& s = packed.shape;
   const S8Conv2dUkernel& k = *packed.ukernel;
-  const int bg = task % tasks.block_groups;
-  const int tg = task / tasks.block_groups;
-  const int b_begin =
-      static_cast<int>(static_cast<long long>(packed.blocks) * bg / tasks.block_groups);
-  const int b_end =
-      static_cast<int>(static_cast<long long>(packed.blocks) * (bg + 1) / tasks.block_groups);
-  const int t_begin =
-      static_cast<int>(static_cast<long long>(packed.tiles) * tg / tasks.tile_groups);
-  const int t_end =
-      static_cast<int>(static_cast<long long>(packed.tiles) * (tg + 1) / tasks.tile_groups);
+  const Conv2dTaskRange range =
+      conv2d_task_range(packed.blocks, packed.tiles, tasks.block_groups, tasks.tile_groups, task);
+  const int b_begin = range.block_begin;
+  const int b_end = range.block_end;
+  const int t_begin = range.tile_begin;
+  const int t_end = range.tile_end;
 
   const std::size_t taps = static_cast<std::size_t>(s.kh) * s.kw;
   const std::size_t pixels = static_cast<std::size_t>(s.out_h) * s.out_w;
