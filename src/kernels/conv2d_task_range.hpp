@@ -4,7 +4,23 @@
 // contiguous slice. Shared by the fp32 and int8 runners so both split work identically.
 #pragma once
 
+#include <algorithm>
+
+#include "kernels/conv2d.hpp"
+
 namespace panonav::kernels {
+
+// How many tasks to cut a convolution into for `threads` threads: tasks_per_thread each for
+// load balance, but none smaller than min_task_macs (the pool's hand-off would dominate), at
+// least one per thread and at most one per (tile, block).
+inline long long conv2d_task_target(const Conv2dShape& s, int tiles, int blocks, int threads,
+                                    int tasks_per_thread, double min_task_macs) {
+  const double macs = static_cast<double>(s.out_h) * s.out_w * s.cout * s.kh * s.kw * s.cin;
+  const long long most = static_cast<long long>(tiles) * blocks;
+  long long target = static_cast<long long>(threads) * tasks_per_thread;
+  target = std::min<long long>(target, std::max<long long>(threads, macs / min_task_macs));
+  return std::clamp<long long>(target, 1, most);
+}
 
 struct Conv2dTaskRange {
   int block_begin = 0;

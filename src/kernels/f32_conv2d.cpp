@@ -3,6 +3,7 @@
 // the memory layout, the task grid and validation. Packing is in f32_conv2d_pack.cpp and the
 // per-frame run in f32_conv2d_run.cpp.
 #include "kernels/f32_conv2d.hpp"
+#include "kernels/conv2d_task_range.hpp"
 
 #include <algorithm>
 #include <array>
@@ -216,12 +217,8 @@ std::size_t f32_conv2d_packed_bytes(const Conv2dShape& shape, const F32Conv2dUke
 F32Conv2dTasks f32_conv2d_tasks(const PackedConv2d& packed, int threads) {
   F32Conv2dTasks t;
   if (threads <= 1 || packed.ukernel == nullptr) return t;
-  const Conv2dShape& s = packed.shape;
-  const double macs = static_cast<double>(s.out_h) * s.out_w * s.cout * s.kh * s.kw * s.cin;
-  const long long most = static_cast<long long>(packed.tiles) * packed.blocks;
-  long long target = static_cast<long long>(threads) * kTasksPerThread;
-  target = std::min<long long>(target, std::max<long long>(threads, macs / kMinTaskMacs));
-  target = std::clamp<long long>(target, 1, most);
+  const long long target = conv2d_task_target(packed.shape, packed.tiles, packed.blocks, threads,
+                                              kTasksPerThread, kMinTaskMacs);
   // Split output channels first: a block group's weights then stream from memory once.
   t.block_groups = static_cast<int>(std::min<long long>(packed.blocks, target));
   t.tile_groups = static_cast<int>(

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <string>
 
+#include "kernels/conv2d_task_range.hpp"
 #include "kernels/f32_conv2d.hpp"  // f32_conv2d_check_shape: the same shape rules
 #include "kernels/s8_conv2d_packed.hpp"
 #include "kernels/s8_conv2d_ukernel.hpp"
@@ -279,12 +280,8 @@ Status s8_conv2d_pack(const S8Conv2dParams& params, const S8Conv2dUkernel& ukern
 S8Conv2dTasks s8_conv2d_tasks(const PackedS8Conv2d& packed, int threads) {
   S8Conv2dTasks t;
   if (threads <= 1 || packed.ukernel == nullptr) return t;
-  const Conv2dShape& s = packed.shape;
-  const double macs = static_cast<double>(s.out_h) * s.out_w * s.cout * s.kh * s.kw * s.cin;
-  const long long most = static_cast<long long>(packed.tiles) * packed.blocks;
-  long long target = static_cast<long long>(threads) * kTasksPerThread;
-  target = std::min<long long>(target, std::max<long long>(threads, macs / kMinTaskMacs));
-  target = std::clamp<long long>(target, 1, most);
+  const long long target = conv2d_task_target(packed.shape, packed.tiles, packed.blocks, threads,
+                                              kTasksPerThread, kMinTaskMacs);
   // Pixels first: int8 weights are small, and every block of a tile shares its pointer table.
   t.tile_groups = static_cast<int>(std::min<long long>(packed.tiles, target));
   t.block_groups = static_cast<int>(
