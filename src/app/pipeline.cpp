@@ -209,6 +209,10 @@ void Pipeline::capture_loop() {
 void Pipeline::inference_loop() {
   for (;;) {
     const std::uint32_t seen = frame_slot_.wake_count();
+    // Read the end before trying to take: the capture thread publishes its last frame before
+    // it says it ended, so seeing the end first means that frame is visible to take() (read
+    // after take(), a frame published in between would be left behind).
+    const bool ended = stop_capture_.load() || camera_ended_.load(std::memory_order_acquire);
     if (frame_slot_.take()) {
       const FrameSlot& in = frames_[frame_slot_.read_index()];
       ScanSlot& out = scans_[scan_slot_.write_index()];
@@ -228,7 +232,7 @@ void Pipeline::inference_loop() {
       scan_slot_.publish();
       continue;
     }
-    if (stop_capture_.load() || camera_ended_.load(std::memory_order_acquire)) break;
+    if (ended) break;
     frame_slot_.wait(seen);
   }
   // Done only when the CAN thread has what we produced: it takes before it looks at stop.
@@ -292,6 +296,7 @@ void Pipeline::send_status() {
 void Pipeline::can_loop() {
   for (;;) {
     const std::uint32_t seen = scan_slot_.wake_count();
+    const bool stopping = stop_can_.load();  // before take(), as in the inference loop
     bool worked = false;
     if (scan_slot_.take()) {
       send_scan(scans_[scan_slot_.read_index()]);
@@ -305,7 +310,7 @@ void Pipeline::can_loop() {
       worked = true;
     }
     if (worked) continue;
-    if (stop_can_.load()) break;
+    if (stopping) break;
     scan_slot_.wait(seen);
   }
   Status s = sender_.send_stop();
@@ -361,6 +366,7 @@ PipelineStats Pipeline::stats() const {
   s.frames_inferred = frames_inferred_.get();
   s.inference_errors = inference_errors_.get();
   s.scans_sent = scans_sent_.get();
+  s.scans_overwritten = scan_slot_.overwritten();
   s.failsafe_scans = failsafe_scans_.get();
   s.status_sent = status_sent_.get();
   s.can_errors = can_errors_.get();

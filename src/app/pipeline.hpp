@@ -69,6 +69,9 @@ struct PipelineStats {
   std::uint64_t frames_inferred = 0;
   std::uint64_t inference_errors = 0;
   std::uint64_t scans_sent = 0;  // every scan the CAN thread sent, fail-safe ones included
+  // Hand-over: scans replaced by a newer one before the CAN thread took them (a stalled bus
+  // thread); scans_sent + scans_overwritten counts every scan the inference thread produced.
+  std::uint64_t scans_overwritten = 0;
   std::uint64_t failsafe_scans = 0;
   std::uint64_t status_sent = 0;
   std::uint64_t can_errors = 0;  // sends that failed

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -160,11 +161,47 @@ TEST_F(PipelineTest, PerfectModelScansMatchTheScenesExactSectors) {
 
 // Without lockstep a slow model gets the newest frame: the rest are overwritten and counted,
 // nothing queues up, and every frame is either inferred or counted as overwritten.
+// Counts the frames the camera has handed out, so that a consumer can wait for the camera
+// instead of for the clock.
+class CountingCamera : public panonav::Camera {
+ public:
+  explicit CountingCamera(panonav::Camera& inner) : inner_(inner) {}
+  panonav::Status start() override { return inner_.start(); }
+  panonav::Status next(panonav::Frame* frame, std::chrono::milliseconds timeout) override {
+    panonav::Status s = inner_.next(frame, timeout);
+    if (s.is_ok()) {
+      delivered.fetch_add(1);
+    } else if (panonav::is_camera_end_of_stream(s)) {
+      ended.store(true);
+    }
+    return s;
+  }
+  panonav::Status release(panonav::Frame* frame) override { return inner_.release(frame); }
+  void stop() override { inner_.stop(); }
+  panonav::CameraFormat format() const override { return inner_.format(); }
+  panonav::CameraStats stats() const override { return inner_.stats(); }
+  int max_held() const override { return inner_.max_held(); }
+
+  std::atomic<int> delivered{0};
+  std::atomic<bool> ended{false};
+
+ private:
+  panonav::Camera& inner_;
+};
+
+// An inference slower than the camera by construction, whatever the machine's load: each run
+// lasts until the camera has delivered three more frames (or has none left). The first two of
+// them are published before the third is delivered, so at least one frame is published over an
+// untaken one during every run.
 class SlowInference : public panonav::app::SceneInference {
  public:
-  explicit SlowInference(panonav::app::SceneInference& inner) : inner_(inner) {}
+  SlowInference(panonav::app::SceneInference& inner, const CountingCamera& cam)
+      : inner_(inner), cam_(cam) {}
   panonav::Status run(const float* input, panonav::SectorScan& out) override {
-    std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    const int target = cam_.delivered.load() + 3;
+    while (cam_.delivered.load() < target && !cam_.ended.load()) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
     return inner_.run(input, out);
   }
   int input_width() const override { return inner_.input_width(); }
@@ -173,6 +210,7 @@ class SlowInference : public panonav::app::SceneInference {
 
  private:
   panonav::app::SceneInference& inner_;
+  const CountingCamera& cam_;
 };
 
 TEST_F(PipelineTest, SlowInferenceTakesTheNewestFrameAndCountsTheOverwritten) {
@@ -180,8 +218,8 @@ TEST_F(PipelineTest, SlowInferenceTakesTheNewestFrameAndCountsTheOverwritten) {
   for (int i = 0; i < 120; ++i)
     mock.frame_with(i * kFrameNs, rgb_[static_cast<std::size_t>(i % 8)]);
   mock.end();
-  PacedCamera cam(mock, std::chrono::microseconds(1000));
-  SlowInference slow(*perception_);
+  CountingCamera cam(mock);
+  SlowInference slow(*perception_, cam);
   RecordingCanBus bus(100000);
   auto o = options();
   o.lockstep = false;
@@ -190,12 +228,18 @@ TEST_F(PipelineTest, SlowInferenceTakesTheNewestFrameAndCountsTheOverwritten) {
   run_to_end(**p);
   const panonav::app::PipelineStats st = (*p)->stats();
   EXPECT_EQ(st.frames_captured, 120u);
-  EXPECT_GT(st.overwritten, 0u);
+  // Every frame is either inferred or replaced by a newer one before inference took it, and
+  // each run lets three frames through, so at most one in three is inferred.
   EXPECT_EQ(st.frames_inferred + st.overwritten, st.frames_captured);
-  EXPECT_EQ(st.scans_sent, st.frames_inferred);
+  EXPECT_GE(st.overwritten + 1, st.frames_inferred);
+  EXPECT_LE(st.frames_inferred, 41u);
+  // Every scan produced is sent or, if the CAN thread lagged, replaced by a newer one; the
+  // stop scan comes on top.
+  EXPECT_EQ(st.scans_sent + st.scans_overwritten, st.frames_inferred);
   const Decoded d = decode(bus.frames());
   EXPECT_EQ(d.rejected, 0);
-  EXPECT_EQ(d.scans.size(), st.frames_inferred + 1);
+  EXPECT_EQ(d.scans.size(), st.scans_sent + 1);
+  EXPECT_TRUE(d.events.back().is_scan && is_stop(d.events.back().scan));
 }
 
 TEST_F(PipelineTest, HeartbeatsComeAtTheConfiguredRate) {
