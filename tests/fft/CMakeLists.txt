@@ -8,3 +8,9 @@ panonav_add_test(fft_test
 add_executable(fft_timing fft_timing.cpp)
 target_include_directories(fft_timing PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fft_timing PRIVATE panonav_fft panonav_base panonav_warnings)
+
+# The fixed-point spectral path (FixedRfft2Plan, spectral_s8): against the double DFTs, the
+# Python integer model's fixtures, and the allocation counter.
+panonav_add_test(fixed_fft_test
+  fixed_rfft2_test.cpp fixed_fixture_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
+  LINK panonav_fft panonav_kernels panonav_base)
