@@ -1,0 +1,78 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
+"""SQNR of every spectral block of a model: float island vs integer path vs naive single-scale
+int8 spectrum (tools/fredsnet/spectral_study.py; docs/QUANTISATION.md, "The spectral path").
+
+    fft_quant_study.py [--model models/demo-lite.safetensors] [--frames /work/train/val_lo]
+                       [--calib 32] [--eval 32] [--size 256x128] [--json OUT.json]
+                       [--dump DIR]
+
+Frames are scenegen *_rgb.png images, resized (bicubic) to --size if they differ; the first
+--calib frames calibrate, the next --eval frames are measured. --dump writes the int8-able
+real inputs (float32 a) of every block of the first evaluated frame as .npy files.
+"""
+
+import argparse
+import glob
+import json
+import os
+import sys
+
+import numpy as np
+from PIL import Image
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fredsnet import export, spectral_study  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def read_frames(folder, start, count, size):
+    paths = sorted(glob.glob(os.path.join(folder, "*_rgb.png")))[start:start + count]
+    frames = []
+    for p in paths:
+        im = Image.open(p).convert("RGB")
+        if im.size != size:
+            im = im.resize(size, Image.BICUBIC)
+        frames.append(np.asarray(im))
+    return frames
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--model", default=os.path.join(REPO, "models", "demo-lite.safetensors"))
+    ap.add_argument("--frames", default="/work/train/val_lo")
+    ap.add_argument("--calib", type=int, default=32)
+    ap.add_argument("--eval", type=int, default=32)
+    ap.add_argument("--size", default="256x128")
+    ap.add_argument("--json")
+    ap.add_argument("--dump")
+    args = ap.parse_args()
+    w, h = (int(v) for v in args.size.split("x"))
+    model = export.load_model(args.model)
+    cal = read_frames(args.frames, 0, args.calib, (w, h))
+    ev = read_frames(args.frames, args.calib, args.eval, (w, h))
+    if len(cal) < args.calib or len(ev) < args.eval:
+        sys.exit("not enough frames in %s" % args.frames)
+    if args.dump:
+        os.makedirs(args.dump, exist_ok=True)
+        for name, a in spectral_study.capture_inputs(model, ev[0]).items():
+            np.save(os.path.join(args.dump, name + ".npy"), a)
+    res = spectral_study.evaluate(model, cal, ev, log=lambda s: print(s, file=sys.stderr))
+    kinds = ("island",) + spectral_study.BAND_KINDS
+    print("SQNR dB (r = irfft2 output | t = int8 r + a), %d calibration + %d evaluated frames "
+          "at %dx%d" % (args.calib, args.eval, w, h))
+    print("%-36s %9s %3s %5s " % ("block", "HxW", "m", "bands")
+          + " ".join("%15s" % k for k in kinds))
+    for b in res:
+        cells = " ".join("%7.1f|%7.1f" % b["sqnr"][k] for k in kinds)
+        print("%-36s %9s %3d %5d %s" % (b["name"], "%dx%d" % (b["h"], b["w"]), b["m"],
+                                        b["bands"], cells))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"size": args.size, "calib": args.calib, "eval": args.eval,
+                       "blocks": res}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
