@@ -18,6 +18,24 @@ namespace panonav {
 
 enum class Backbone : std::uint8_t { kResNet18, kResNet34, kResNet50 };
 
+// int8 files only (precision "int8"): the per-tensor activation parameters of the
+// "quantisation" metadata document (docs/MODEL_FORMAT.md, "int8 models").
+struct ActivationQuant {
+  std::string name;  // the engine graph's tensor name
+  float scale = 1.0f;
+  int zero_point = 0;
+};
+struct QuantisationConfig {
+  std::string spectral = "float";  // "float" (float island) or "int"
+  std::vector<ActivationQuant> activations;  // in document order, names unique
+  const ActivationQuant* find(std::string_view name) const {
+    for (const ActivationQuant& a : activations) {
+      if (a.name == name) return &a;
+    }
+    return nullptr;
+  }
+};
+
 // The widths that generalise the published network (FREDSNET_SPEC.md, "Generalising").
 // Feature widths f1..f4 follow from the backbone: stage_planes[i] * (4 for ResNet-50, else 1).
 struct FredsnetConfig {
@@ -33,7 +51,10 @@ struct FredsnetConfig {
   std::array<float, 3> mean = {0.485f, 0.456f, 0.406f};
   std::array<float, 3> std = {0.229f, 0.224f, 0.225f};
   std::vector<std::string> class_names;  // num_classes entries
-  std::string precision = "fp32";
+  std::string precision = "fp32";  // "fp32" or "int8"
+  QuantisationConfig quantisation;  // int8 only
+
+  bool is_int8() const { return precision == "int8"; }
 
   int expansion() const { return backbone == Backbone::kResNet50 ? 4 : 1; }
   int feature_width(int i) const { return stage_planes[static_cast<std::size_t>(i)] * expansion(); }
@@ -54,6 +75,7 @@ struct TensorInfo {
 struct TensorSpec {
   std::string name;
   std::vector<std::int64_t> shape;
+  DType dtype = DType::kF32;
 };
 
 class Model {
@@ -95,6 +117,9 @@ Result<FredsnetConfig> parse_fredsnet_config(std::string_view json);
 // The exact set of tensors (published names, PyTorch NCHW/OIHW shapes) the forward pass uses,
 // in forward order: backbone, encoder, decoder, semantic head, depth head. `config` is
 // assumed valid (as parse_fredsnet_config returns it).
+// For an int8 configuration (is_int8()): the int8 layout of docs/MODEL_FORMAT.md, i.e. every
+// convolution outside the spectral float islands as X.qweight (I8), X.wscale and X.bias_q
+// (I32), no BatchNorm tensors except those of the float islands' spectral convolutions.
 std::vector<TensorSpec> expected_tensors(const FredsnetConfig& config);
 
 }  // namespace panonav

@@ -13,6 +13,7 @@ int cmd_eval(int argc, char** argv);
 int cmd_record(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
 int cmd_run(int argc, char** argv);
+int cmd_calibrate(int argc, char** argv);
 
 // Prints "panonav: <status>" to stderr and returns 1.
 int fail(const Status& status);

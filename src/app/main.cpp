@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
       "raw camera recording\n"
       "  replay [--model MODEL] [--frames DIR] --out OUTDIR [--threads N] [--config FILE]   "
       "frames through the daemon's path: summaries, can.log, overlays\n"
-      "  run --config FILE [--check]   the daemon: camera -> sectors -> CAN";
+      "  run --config FILE [--check]   the daemon: camera -> sectors -> CAN\n"
+      "  calibrate MODEL DIR --out RANGES.json [--limit N] [--threads N]   int8 activation "
+      "ranges (tools/quantize.py)";
   if (argc < 2) return usage(kUsage);
   if (std::strcmp(argv[1], "infer") == 0) return cmd_infer(argc, argv);
   if (std::strcmp(argv[1], "bench") == 0) return cmd_bench(argc, argv);
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
   if (std::strcmp(argv[1], "record") == 0) return cmd_record(argc, argv);
   if (std::strcmp(argv[1], "replay") == 0) return cmd_replay(argc, argv);
   if (std::strcmp(argv[1], "run") == 0) return cmd_run(argc, argv);
+  if (std::strcmp(argv[1], "calibrate") == 0) return cmd_calibrate(argc, argv);
   if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "help") == 0) {
     std::printf("usage: %s\n", kUsage);
     return 0;

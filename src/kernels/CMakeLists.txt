@@ -16,7 +16,13 @@ set(panonav_kernels_sources
   s8_conv2d_ukernel__scalar.cpp
   reference/s8_requant__scalar.cpp
   reference/s8_conv2d__scalar.cpp
-  reference/s8_add__scalar.cpp)
+  reference/s8_add__scalar.cpp
+  reference/s8_normalize_rgb__scalar.cpp
+  reference/s8_maxpool3x3s2p1__scalar.cpp
+  reference/s8_resize_bilinear__scalar.cpp
+  reference/s8_prelu_add__scalar.cpp
+  reference/s8_quantize_f32__scalar.cpp
+  reference/s8_argmax_u8__scalar.cpp)
 
 # Per-ISA files get their instruction-set flags alone; dispatch decides at run time whether
 # their functions may be called.

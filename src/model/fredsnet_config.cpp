@@ -5,6 +5,7 @@
 #include <array>
 #include <cfloat>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -34,7 +35,7 @@ class ConfigReader {
 
   Status check_keys() const {
     for (const json::Member& m : root_.members()) {
-      bool known = false;
+      bool known = m.key == "quantisation";  // int8 files; checked with the precision
       for (std::string_view k : kKeys) known = known || m.key == k;
       if (!known) return invalid_argument("config: unknown key '" + m.key + "'");
     }
@@ -129,6 +130,62 @@ class ConfigReader {
   const json::Value& root_;
 };
 
+// The "quantisation" document of an int8 file (docs/MODEL_FORMAT.md, "int8 models").
+Result<QuantisationConfig> parse_quantisation(const json::Value& q) {
+  if (!q.is_object()) return ConfigReader::bad("quantisation", "an object", q);
+  for (const json::Member& m : q.members()) {
+    if (m.key != "scheme" && m.key != "version" && m.key != "spectral" && m.key != "activations") {
+      return invalid_argument("config key 'quantisation': unknown key '" + m.key + "'");
+    }
+  }
+  for (const char* k : {"scheme", "version", "spectral", "activations"}) {
+    if (q.find(k) == nullptr) {
+      return invalid_argument(std::string("config key 'quantisation': missing key '") + k + "'");
+    }
+  }
+  const json::Value& scheme = *q.find("scheme");
+  if (!scheme.is_string() || scheme.text() != "panonav.int8") {
+    return ConfigReader::bad("quantisation.scheme", "\"panonav.int8\"", scheme);
+  }
+  const json::Value& version = *q.find("version");
+  if (version.as_int64() != std::optional<std::int64_t>(1)) {
+    return unsupported("config key 'quantisation.version': this reader knows version 1, found " +
+                       found(version));
+  }
+  QuantisationConfig out;
+  const json::Value& spectral = *q.find("spectral");
+  if (!spectral.is_string() || (spectral.text() != "float" && spectral.text() != "int")) {
+    return ConfigReader::bad("quantisation.spectral", "\"float\" or \"int\"", spectral);
+  }
+  out.spectral = spectral.text();
+  const json::Value& acts = *q.find("activations");
+  if (!acts.is_object()) return ConfigReader::bad("quantisation.activations", "an object", acts);
+  for (const json::Member& m : acts.members()) {
+    const std::string key = "quantisation.activations." + m.key;
+    const json::Value& a = m.value;
+    if (!a.is_object() || a.members().size() != 2 || a.find("scale") == nullptr ||
+        a.find("zero_point") == nullptr) {
+      return ConfigReader::bad(key, "an object with exactly 'scale' and 'zero_point'", a);
+    }
+    const json::Value& sv = *a.find("scale");
+    ActivationQuant aq;
+    aq.name = m.key;
+    // A positive, finite float32: checked after rounding (1e-50 is 0 as a float).
+    if (!sv.is_number() || std::fabs(sv.as_double()) > FLT_MAX) {
+      return ConfigReader::bad(key + ".scale", "a positive finite float32", sv);
+    }
+    aq.scale = static_cast<float>(sv.as_double());
+    if (!(aq.scale > 0.0f) || !std::isfinite(aq.scale)) {
+      return ConfigReader::bad(key + ".scale", "a positive finite float32", sv);
+    }
+    PANONAV_ASSIGN_OR_RETURN(
+        aq.zero_point, ConfigReader::int_value(key + ".zero_point", *a.find("zero_point"), -128,
+                                               127, "an integer in [-128, 127]"));
+    out.activations.push_back(std::move(aq));
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<FredsnetConfig> parse_fredsnet_config(std::string_view text) {
@@ -155,11 +212,20 @@ Result<FredsnetConfig> parse_fredsnet_config(std::string_view text) {
                        std::to_string(kVersion) + ", found " + version.text());
   }
   PANONAV_ASSIGN_OR_RETURN(c.precision, r.string_value("precision", r.at("precision")));
-  if (c.precision != "fp32") {
+  if (c.precision != "fp32" && c.precision != "int8") {
     return unsupported(
-        "config key 'precision': expected \"fp32\" (the only precision of "
+        "config key 'precision': expected \"fp32\" or \"int8\" (the precisions of "
         "stored weights this reader supports), found \"" +
         c.precision + "\"");
+  }
+  const json::Value* quant = root.find("quantisation");
+  if (c.precision == "int8") {
+    if (quant == nullptr) {
+      return invalid_argument("config: precision \"int8\" needs the key 'quantisation'");
+    }
+    PANONAV_ASSIGN_OR_RETURN(c.quantisation, parse_quantisation(*quant));
+  } else if (quant != nullptr) {
+    return invalid_argument("config: key 'quantisation' is only for precision \"int8\"");
   }
 
   PANONAV_ASSIGN_OR_RETURN(std::string backbone, r.string_value("backbone", r.at("backbone")));

@@ -3,7 +3,9 @@
 // parameters the forward pass reads. Order follows the forward pass (backbone, encoder,
 // decoder, semantic head, depth head); inside a module it follows PyTorch's registration
 // order, which is also the order of the module's state_dict.
+#include <set>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -163,9 +165,54 @@ class TensorList {
 
 }  // namespace
 
+namespace {
+
+bool ends_with(const std::string& s, std::string_view tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+std::string strip(const std::string& s, std::string_view tail) {
+  return s.substr(0, s.size() - tail.size());
+}
+
+// Spectral convolutions of a float island keep their fp32 tensors (and their BatchNorm).
+bool in_float_island(const std::string& name, const FredsnetConfig& config) {
+  return config.quantisation.spectral == "float" &&
+         name.find(".conv_gg.midConv.") != std::string::npos;
+}
+
+// The fp32 list rewritten to the int8 layout of docs/MODEL_FORMAT.md.
+std::vector<TensorSpec> int8_tensors(std::vector<TensorSpec> fp32, const FredsnetConfig& config) {
+  std::set<std::string> convs, bns;  // prefixes
+  for (const TensorSpec& t : fp32) {
+    if (in_float_island(t.name, config)) continue;
+    if (ends_with(t.name, ".weight") && t.shape.size() == 4) convs.insert(strip(t.name, ".weight"));
+    if (ends_with(t.name, ".running_mean")) bns.insert(strip(t.name, ".running_mean"));
+  }
+  std::vector<TensorSpec> out;
+  for (TensorSpec& t : fp32) {
+    const std::size_t dot = t.name.rfind('.');
+    const std::string prefix = t.name.substr(0, dot);
+    if (bns.count(prefix) != 0) continue;  // folded into its convolution(s)
+    if (convs.count(prefix) != 0) {
+      if (ends_with(t.name, ".bias")) continue;  // bias_q carries it
+      const std::int64_t o = t.shape[0];
+      out.push_back(TensorSpec{prefix + ".qweight", t.shape, DType::kI8});
+      out.push_back(TensorSpec{prefix + ".wscale", {o}, DType::kF32});
+      out.push_back(TensorSpec{prefix + ".bias_q", {o}, DType::kI32});
+      continue;
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<TensorSpec> expected_tensors(const FredsnetConfig& config) {
   TensorList list;
   list.network(config);
+  if (config.is_int8()) return int8_tensors(list.take(), config);
   return list.take();
 }
 

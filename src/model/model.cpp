@@ -112,9 +112,9 @@ Result<std::vector<TensorInfo>> match_tensors(std::vector<TensorInfo> found,
   out.reserve(specs.size());
   for (std::size_t k = 0; k < specs.size(); ++k) {
     TensorInfo& t = found[order[k]];
-    if (t.dtype != DType::kF32) {
+    if (t.dtype != specs[k].dtype) {
       return unsupported(src + ": tensor '" + t.name + "' has dtype " + dtype_name(t.dtype) +
-                         ", expected F32");
+                         ", expected " + dtype_name(specs[k].dtype));
     }
     if (t.shape != specs[k].shape) {
       return invalid_argument(src + ": tensor '" + t.name + "' has shape " + shape_text(t.shape) +

@@ -11,6 +11,7 @@
 #include "kernels/conv2d.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/f32_conv2d.hpp"
+#include "kernels/s8_conv2d_packed.hpp"
 #include "nn/graph.hpp"
 #include "panonav/status.hpp"
 
@@ -35,6 +36,25 @@ class ConvRunner {
   std::size_t scratch_per_worker_ = 0;
   kernels::PackedConv2d packed_;
   kernels::F32Conv2dTasks tasks_;
+};
+
+// The int8 counterpart: packed once by s8_conv2d_pack (zero point folded into the bias).
+class S8ConvRunner {
+ public:
+  static Result<S8ConvRunner> create(S8ConvLayer& layer, kernels::Isa isa, int threads);
+  static std::size_t packed_bytes(const S8ConvLayer& layer, kernels::Isa isa);
+
+  void run(const kernels::S8Conv2dArgs& args, ThreadPool& pool) const;
+  Status check(const kernels::S8Conv2dArgs& args) const;
+  std::size_t weight_bytes() const { return packed_storage_.size(); }
+  const char* ukernel_name() const { return packed_.ukernel->name; }
+
+ private:
+  AlignedBuffer packed_storage_;
+  AlignedBuffer scratch_;
+  std::size_t scratch_per_worker_ = 0;
+  kernels::PackedS8Conv2d packed_;
+  kernels::S8Conv2dTasks tasks_;
 };
 
 // The ISA named by options ("" = best for this CPU, or PANONAV_ISA), or why it cannot be used.

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <utility>
 #include <vector>
 
 #include "base/aligned_buffer.hpp"
 #include "base/thread_pool.hpp"
 #include "fft/rfft2.hpp"
+#include "kernels/s8_pointwise.hpp"
 #include "nn/conv_runner.hpp"
 #include "nn/fredsnet_builder.hpp"
 #include "nn/graph.hpp"
@@ -83,6 +85,15 @@ struct Engine::Impl {
   AlignedBuffer fft_storage;
   std::vector<fft::Rfft2Plan> fft_plans;
   std::vector<nn::ConvRunner> convs;
+  std::vector<nn::S8ConvRunner> s8convs;
+  nn::GraphMode mode = nn::GraphMode::kFp32;
+  // Calibration: per tensor, this frame's and all frames' ranges; per op, whether its output
+  // is observed (a later op rewriting the same channels supersedes it).
+  std::vector<float> frame_min, frame_max;
+  std::vector<ActivationRange> ranges;  // one per quantised tensor
+  std::vector<int> range_of;            // tensor -> index into ranges, -1
+  std::vector<bool> observe;            // per op
+  std::vector<QuantisedConv> quant_convs;
   std::unique_ptr<ThreadPool> pool;
   std::vector<LayerProfile> profile;
   std::size_t weight_bytes = 0;
@@ -98,6 +109,35 @@ struct Engine::Impl {
     v.pixel_stride = static_cast<std::size_t>(d.c);
     return v;
   }
+
+  kernels::S8View s8view(nn::TensorRef r) const {
+    const nn::TensorDesc& d = graph.tensors[static_cast<std::size_t>(r.tensor)];
+    kernels::S8View v;
+    v.data = reinterpret_cast<std::int8_t*>(arena + d.offset) + r.c_offset;
+    v.h = d.h;
+    v.w = d.w;
+    v.c = r.c;
+    v.pixel_stride = static_cast<std::size_t>(d.c);
+    return v;
+  }
+  const nn::TensorDesc& desc(nn::TensorRef r) const {
+    return graph.tensors[static_cast<std::size_t>(r.tensor)];
+  }
+  bool is_s8(nn::TensorRef r) const { return desc(r).type == nn::DataType::kS8; }
+
+  kernels::S8Conv2dArgs s8_conv_args(const Op& op) const {
+    kernels::S8Conv2dArgs args;
+    const kernels::S8View in = s8view(op.in), out = s8view(op.out);
+    args.in = in.data;
+    args.in_pixel_stride = in.pixel_stride;
+    args.out = out.data;
+    args.out_pixel_stride = out.pixel_stride;
+    return args;
+  }
+
+  void run_s8_op(const Op& op, const float* rgb, std::size_t row_stride);
+  void run_decomposed_f32_op(const Op& op);
+  void record(const Op& op);
 
   // Splits `rows` into about 4 tasks per thread so uneven rows still balance.
   template <typename F>
@@ -130,7 +170,139 @@ struct Engine::Impl {
   void run_op(const Op& op, const float* rgb, std::size_t row_stride);
 };
 
+void Engine::Impl::run_s8_op(const Op& op, const float* rgb, std::size_t row_stride) {
+  switch (op.kind) {
+    case OpKind::kNormalize: {
+      const kernels::S8View out = s8view(op.out);
+      const nn::TensorDesc& d = desc(op.out);
+      for_rows(out.h, [&](int b, int e) {
+        kernels::s8_normalize_rgb__scalar(rgb, row_stride, config.mean.data(), config.std.data(),
+                                          d.scale, d.zero_point, out, b, e);
+      });
+      break;
+    }
+    case OpKind::kS8Conv:
+      s8convs[static_cast<std::size_t>(op.conv)].run(s8_conv_args(op), *pool);
+      break;
+    case OpKind::kMaxPool: {
+      const kernels::S8View in = s8view(op.in), out = s8view(op.out);
+      for_rows(out.h, [&](int b, int e) { kernels::s8_maxpool3x3s2p1__scalar(in, out, b, e); });
+      break;
+    }
+    case OpKind::kResize: {
+      const kernels::S8View in = s8view(op.in), out = s8view(op.out);
+      for_rows(out.h, [&](int b, int e) {
+        kernels::s8_resize_bilinear__scalar(in, out, op.s8resize, b, e);
+      });
+      break;
+    }
+    case OpKind::kAdd: {
+      const kernels::S8View a = s8view(op.in), b2 = s8view(op.in2), out = s8view(op.out);
+      for_rows(out.h, [&](int b, int e) { kernels::s8_add__scalar(a, b2, out, op.s8add, b, e); });
+      break;
+    }
+    case OpKind::kPreluAdd: {
+      const kernels::S8View a = s8view(op.in), b2 = s8view(op.in2), out = s8view(op.out);
+      kernels::S8PreluAddParams p = op.s8prelu;
+      p.a_neg_multiplier = op.s8_neg.data();
+      for_rows(out.h, [&](int b, int e) { kernels::s8_prelu_add__scalar(a, b2, out, p, b, e); });
+      break;
+    }
+    case OpKind::kQuantize: {
+      const kernels::F32View in = view(op.in);
+      const kernels::S8View out = s8view(op.out);
+      const nn::TensorDesc& d = desc(op.out);
+      for_rows(out.h, [&](int b, int e) {
+        kernels::s8_quantize_f32__scalar(in, d.scale, d.zero_point, out, b, e);
+      });
+      break;
+    }
+    case OpKind::kDequantize: {
+      const kernels::S8View in = s8view(op.in);
+      const kernels::F32View out = view(op.out);
+      const nn::TensorDesc& d = desc(op.in);
+      for_rows(out.h, [&](int b, int e) {
+        kernels::s8_dequantize_f32__scalar(in, d.scale, d.zero_point, out, b, e);
+      });
+      break;
+    }
+    case OpKind::kArgmax: {
+      const kernels::S8View in = s8view(op.in);
+      auto* labels = reinterpret_cast<std::uint8_t*>(arena + desc(op.out).offset);
+      for_rows(in.h, [&](int b, int e) { kernels::s8_argmax_u8__scalar(in, labels, b, e); });
+      break;
+    }
+    default:
+      break;  // not reached: the other kinds have fp32 operands
+  }
+}
+
+// The calibration graph's fp32 forms of the decomposed operators.
+void Engine::Impl::run_decomposed_f32_op(const Op& op) {
+  const kernels::F32View a = view(op.in), b2 = view(op.in2), out = view(op.out);
+  if (op.kind == OpKind::kAdd) {
+    const float alpha = op.alpha;
+    const bool relu = op.relu;
+    for_rows(out.h, [&](int b, int e) {
+      for (int y = b; y < e; ++y) {
+        for (int x = 0; x < out.w; ++x) {
+          const float* pa = a.at(y, x);
+          const float* pb = b2.at(y, x);
+          float* po = out.at(y, x);
+          for (int c = 0; c < out.c; ++c) {
+            const float v = pa[c] + alpha * pb[c];
+            po[c] = relu && v < 0.0f ? 0.0f : v;
+          }
+        }
+      }
+    });
+  } else {  // kPreluAdd
+    const float* slopes = op.slopes.data();
+    for_rows(out.h, [&](int b, int e) {
+      for (int y = b; y < e; ++y) {
+        for (int x = 0; x < out.w; ++x) {
+          const float* pa = a.at(y, x);
+          const float* pb = b2.at(y, x);
+          float* po = out.at(y, x);
+          for (int c = 0; c < out.c; ++c) {
+            const float v = pa[c] < 0.0f ? slopes[c] * pa[c] : pa[c];
+            po[c] = v + pb[c];
+          }
+        }
+      }
+    });
+  }
+}
+
+void Engine::Impl::record(const Op& op) {
+  const int t = op.out.tensor;
+  const int r = range_of[static_cast<std::size_t>(t)];
+  if (r < 0) return;
+  const kernels::F32View v = view(op.out);
+  float lo = frame_min[static_cast<std::size_t>(r)], hi = frame_max[static_cast<std::size_t>(r)];
+  for (int y = 0; y < v.h; ++y) {
+    for (int x = 0; x < v.w; ++x) {
+      const float* p = v.at(y, x);
+      for (int c = 0; c < v.c; ++c) {
+        lo = std::min(lo, p[c]);
+        hi = std::max(hi, p[c]);
+      }
+    }
+  }
+  frame_min[static_cast<std::size_t>(r)] = lo;
+  frame_max[static_cast<std::size_t>(r)] = hi;
+}
+
 void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride) {
+  if (mode == nn::GraphMode::kInt8 && op.out.valid() &&
+      (is_s8(op.out) || (op.in.valid() && is_s8(op.in)))) {
+    run_s8_op(op, rgb, row_stride);
+    return;
+  }
+  if (op.kind == OpKind::kPreluAdd || (op.kind == OpKind::kAdd && (op.alpha != 1.0f || op.relu))) {
+    run_decomposed_f32_op(op);
+    return;
+  }
   switch (op.kind) {
     case OpKind::kNormalize: {
       const kernels::F32View out = view(op.out);
@@ -193,11 +365,19 @@ void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride
       for_rows(in.h, [&](int b, int e) { kernels::f32_argmax_u8__scalar(in, labels, b, e); });
       break;
     }
+    case OpKind::kS8Conv:
+    case OpKind::kPreluAdd:
+    case OpKind::kQuantize:
+    case OpKind::kDequantize:
+      break;  // int8 operands: run_s8_op
   }
 }
 
 Result<Engine::Plan> Engine::plan(const FredsnetConfig& config, const EngineOptions& options) {
-  PANONAV_ASSIGN_OR_RETURN(Graph g, nn::build_fredsnet(config, nullptr));
+  PANONAV_ASSIGN_OR_RETURN(
+      Graph g,
+      nn::build_fredsnet(config, nullptr,
+                         options.calibrate ? nn::GraphMode::kCalibration : nn::GraphMode::kFp32));
   finish_graph(g, std::max(1, options.threads));
   const nn::MemoryPlan mp = plan_graph(g);
   Plan p;
@@ -206,6 +386,9 @@ Result<Engine::Plan> Engine::plan(const FredsnetConfig& config, const EngineOpti
   p.memory.weight_bytes = fft_bytes(g);
   PANONAV_ASSIGN_OR_RETURN(kernels::Isa isa, nn::choose_isa(options.isa));
   for (const auto& c : g.convs) p.memory.weight_bytes += nn::ConvRunner::packed_bytes(c, isa);
+  for (const auto& c : g.s8convs) {
+    p.memory.weight_bytes += nn::S8ConvRunner::packed_bytes(c, isa);
+  }
   p.macs_per_frame = g.total_macs();
   return p;
 }
@@ -223,7 +406,14 @@ Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
   auto impl = std::make_unique<Impl>();
   impl->config = model.config();
   impl->options = options;
-  PANONAV_ASSIGN_OR_RETURN(impl->graph, nn::build_fredsnet(model.config(), &model));
+  if (options.calibrate && model.config().is_int8()) {
+    return invalid_argument(model.source_name() +
+                            ": calibration runs an fp32 model; this one is already int8");
+  }
+  impl->mode = model.config().is_int8() ? nn::GraphMode::kInt8
+               : options.calibrate      ? nn::GraphMode::kCalibration
+                                        : nn::GraphMode::kFp32;
+  PANONAV_ASSIGN_OR_RETURN(impl->graph, nn::build_fredsnet(model.config(), &model, impl->mode));
   finish_graph(impl->graph, options.threads);
   impl->plan = plan_graph(impl->graph);
 
@@ -265,11 +455,50 @@ Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
     impl->weight_bytes += runner.weight_bytes();
     impl->convs.push_back(std::move(runner));
   }
+  impl->s8convs.reserve(impl->graph.s8convs.size());
+  for (auto& layer : impl->graph.s8convs) {
+    PANONAV_ASSIGN_OR_RETURN(nn::S8ConvRunner runner,
+                             nn::S8ConvRunner::create(layer, impl->isa, options.threads));
+    impl->weight_bytes += runner.weight_bytes();
+    impl->s8convs.push_back(std::move(runner));
+  }
   // Every binding is fixed once the arena is: check each now, never per frame.
   for (const Op& op : impl->graph.ops) {
-    if (op.kind != OpKind::kConv) continue;
-    PANONAV_RETURN_IF_ERROR(
-        impl->convs[static_cast<std::size_t>(op.conv)].check(impl->conv_args(op)));
+    if (op.kind == OpKind::kConv) {
+      PANONAV_RETURN_IF_ERROR(
+          impl->convs[static_cast<std::size_t>(op.conv)].check(impl->conv_args(op)));
+    } else if (op.kind == OpKind::kS8Conv) {
+      PANONAV_RETURN_IF_ERROR(
+          impl->s8convs[static_cast<std::size_t>(op.conv)].check(impl->s8_conv_args(op)));
+    }
+  }
+  if (impl->mode == nn::GraphMode::kCalibration) {
+    Graph& g = impl->graph;
+    impl->range_of.assign(g.tensors.size(), -1);
+    for (std::size_t t = 0; t < g.tensors.size(); ++t) {
+      if (!g.tensors[t].quantised) continue;
+      impl->range_of[t] = static_cast<int>(impl->ranges.size());
+      ActivationRange r;
+      r.name = g.tensors[t].name;
+      impl->ranges.push_back(r);
+    }
+    impl->frame_min.assign(impl->ranges.size(), 0.0f);
+    impl->frame_max.assign(impl->ranges.size(), 0.0f);
+    impl->observe.assign(g.ops.size(), false);
+    for (std::size_t i = 0; i < g.ops.size(); ++i) {
+      const nn::TensorRef o = g.ops[i].out;
+      if (!o.valid()) continue;
+      bool superseded = false;
+      for (std::size_t j = i + 1; j < g.ops.size(); ++j) {
+        const nn::TensorRef q = g.ops[j].out;
+        superseded = superseded || (q.tensor == o.tensor && q.c_offset == o.c_offset && q.c == o.c);
+      }
+      impl->observe[i] = !superseded;
+    }
+    for (const nn::QuantConvInfo& q : g.quant_convs) {
+      impl->quant_convs.push_back(QuantisedConv{q.store, q.bias, q.bn, q.bn_scale_only, q.input,
+                                                q.group, q.output, q.prelu});
+    }
   }
   impl->pool = std::make_unique<ThreadPool>(options.threads);
   impl->profile.resize(options.profile ? impl->graph.ops.size() : 0);
@@ -288,6 +517,11 @@ Status Engine::run(const float* rgb, std::size_t row_stride, InferenceOutputs* o
     return invalid_argument("run: row stride smaller than width * 3");
   }
   Impl& m = *impl_;
+  const bool calibrating = m.mode == nn::GraphMode::kCalibration;
+  if (calibrating) {
+    std::fill(m.frame_min.begin(), m.frame_min.end(), std::numeric_limits<float>::infinity());
+    std::fill(m.frame_max.begin(), m.frame_max.end(), -std::numeric_limits<float>::infinity());
+  }
   for (std::size_t i = 0; i < m.graph.ops.size(); ++i) {
     if (m.options.profile) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -296,6 +530,22 @@ Status Engine::run(const float* rgb, std::size_t row_stride, InferenceOutputs* o
       m.profile[i].ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     } else {
       m.run_op(m.graph.ops[i], rgb, row_stride);
+    }
+    if (calibrating && m.observe[i]) m.record(m.graph.ops[i]);
+  }
+  if (calibrating) {
+    for (std::size_t r = 0; r < m.ranges.size(); ++r) {
+      ActivationRange& a = m.ranges[r];
+      const double lo = m.frame_min[r], hi = m.frame_max[r];
+      if (a.frames == 0) {
+        a.min = lo;
+        a.max = hi;
+      }
+      a.min = std::min(a.min, lo);
+      a.max = std::max(a.max, hi);
+      a.mean_min += (lo - a.mean_min) / static_cast<double>(a.frames + 1);
+      a.mean_max += (hi - a.mean_max) / static_cast<double>(a.frames + 1);
+      ++a.frames;
     }
   }
   out->depth = reinterpret_cast<const float*>(
@@ -332,6 +582,23 @@ const char* Engine::isa_name() const {
 }
 std::span<const LayerProfile> Engine::profile() const {
   return impl_->profile;
+}
+const char* Engine::precision() const {
+  switch (impl_->mode) {
+    case nn::GraphMode::kInt8:
+      return "int8";
+    case nn::GraphMode::kCalibration:
+      return "fp32-calibration";
+    case nn::GraphMode::kFp32:
+      break;
+  }
+  return "fp32";
+}
+std::span<const ActivationRange> Engine::activation_ranges() const {
+  return impl_->ranges;
+}
+std::span<const QuantisedConv> Engine::quantised_convs() const {
+  return impl_->quant_convs;
 }
 
 }  // namespace panonav

@@ -14,7 +14,20 @@
 
 namespace panonav::nn {
 
-// `model` may be null for a shape-only graph (planning, MAC counts).
-Result<Graph> build_fredsnet(const FredsnetConfig& config, const Model* model);
+// The three graphs:
+//  - kFp32: the fused fp32 graph above;
+//  - kInt8 (config.is_int8()): the int8 graph of docs/QUANTISATION.md, "Engine graph": the
+//    same network without the fp32 fusions that int8 cannot express (residual epilogues and
+//    accumulating resizes become int8 adds, FastFC's conv_lg + outConv an int8 add then a
+//    PReLU add), int8 tensors named and parameterised by the file's activations, each FastFC
+//    spectral path a float island;
+//  - kCalibration: the int8 graph's operators and tensors over fp32 weights, in fp32, so that
+//    calibration observes exactly the tensors the int8 graph quantises.
+enum class GraphMode : std::uint8_t { kFp32, kInt8, kCalibration };
+
+// `model` may be null for a shape-only graph (planning, MAC counts). kInt8 needs an int8
+// config, the others an fp32 one.
+Result<Graph> build_fredsnet(const FredsnetConfig& config, const Model* model,
+                             GraphMode mode = GraphMode::kFp32);
 
 }  // namespace panonav::nn

@@ -21,6 +21,14 @@ const char* op_kind_name(OpKind k) {
       return "irfft2";
     case OpKind::kArgmax:
       return "argmax";
+    case OpKind::kS8Conv:
+      return "s8conv";
+    case OpKind::kPreluAdd:
+      return "prelu_add";
+    case OpKind::kQuantize:
+      return "quantize";
+    case OpKind::kDequantize:
+      return "dequantize";
   }
   return "?";
 }
@@ -33,6 +41,21 @@ kernels::Conv2dParams ConvLayer::params() const {
   p.activation = activation;
   p.prelu_slopes = slopes.empty() ? nullptr : slopes.data();
   p.residual_mode = residual_mode;
+  return p;
+}
+
+kernels::S8Conv2dParams S8ConvLayer::params() const {
+  kernels::S8Conv2dParams p;
+  p.shape = shape;
+  p.weights = weights.data();
+  p.bias = bias.data();
+  p.in_zero_point = in_zero_point;
+  p.activation = activation;
+  p.requant.multiplier = multiplier.data();
+  p.requant.rshift = rshift.data();
+  p.requant.neg_multiplier = neg_multiplier.data();
+  p.requant.neg_rshift = neg_rshift.data();
+  p.requant.zero_point = out_zero_point;
   return p;
 }
 

@@ -10,10 +10,12 @@
 
 #include "kernels/conv2d.hpp"
 #include "kernels/pointwise.hpp"
+#include "kernels/s8_conv2d.hpp"
+#include "kernels/s8_pointwise.hpp"
 
 namespace panonav::nn {
 
-enum class DataType : std::uint8_t { kF32, kU8, kBytes };
+enum class DataType : std::uint8_t { kF32, kU8, kBytes, kS8 };
 
 struct TensorDesc {
   std::string name;
@@ -23,6 +25,12 @@ struct TensorDesc {
   int first_op = -1, last_op = -1;  // lifetime, filled after building
   bool keep_to_end = false;         // outputs read after run()
   std::size_t offset = 0;           // in the arena
+  // An activation of the int8 graph (docs/QUANTISATION.md): int8 with these parameters, or,
+  // in a calibration graph, fp32 and observed. Its name is its key in the file.
+  bool quantised = false;
+  float scale = 1.0f;
+  std::int32_t zero_point = 0;
+  std::string params_of;  // set if the parameters are another tensor's (max pooling's input)
 };
 
 // A channel slice [c_offset, c_offset + c) of a tensor: split and concat cost nothing.
@@ -42,6 +50,10 @@ enum class OpKind : std::uint8_t {
   kFftForward,
   kFftInverse,
   kArgmax,
+  kS8Conv,      // int8 graph: Graph::s8convs[conv]
+  kPreluAdd,    // out = PReLU(in) + in2 (FastFC's out_glo in the int8 graph)
+  kQuantize,    // fp32 -> int8, at the end of a float island
+  kDequantize,  // int8 -> fp32
 };
 const char* op_kind_name(OpKind k);
 
@@ -53,6 +65,31 @@ struct ConvLayer {
   kernels::ResidualMode residual_mode = kernels::ResidualMode::kNone;
   std::vector<float> weights, bias, slopes;
   kernels::Conv2dParams params() const;
+};
+
+// An int8 convolution, weights OHWI until S8ConvRunner packs them; requantisation already
+// derived from the scales (the file stores none).
+struct S8ConvLayer {
+  kernels::Conv2dShape shape;
+  kernels::Activation activation = kernels::Activation::kNone;
+  std::vector<std::int8_t> weights;
+  std::vector<std::int32_t> bias;
+  std::vector<std::int32_t> multiplier, rshift, neg_multiplier, neg_rshift;
+  std::int32_t in_zero_point = 0, out_zero_point = 0;
+  kernels::S8Conv2dParams params() const;
+};
+
+// How the quantiser (tools/quantize.py) must turn the fp32 tensors of one convolution into its
+// int8 ones: written by calibration graphs, where the engine knows what each conv reads.
+struct QuantConvInfo {
+  std::string store;           // X: reads X.weight, writes X.qweight, X.wscale, X.bias_q
+  std::string bias;            // fp32 bias tensor, "" if none
+  std::string bn;              // BatchNorm prefix folded in, "" if none
+  bool bn_scale_only = false;  // multiply by the BN scale, leave its shift to another conv
+  std::string input;           // activation name of the input tensor (s_in)
+  std::string group;           // convs of one group share their per-channel weight scales
+  std::string output;          // activation name of the output tensor (s_out)
+  std::string prelu;           // PReLU slope tensor, "" if none
 };
 
 struct Op {
@@ -68,12 +105,22 @@ struct Op {
   int scratch = -1;              // tensor holding per-worker scratch
   std::size_t scratch_per_worker = 0;
   std::uint64_t macs = 0;
+  // Decomposed (int8 and calibration) graphs.
+  float alpha = 1.0f;         // kAdd: out = in + alpha * in2
+  bool relu = false;          // kAdd: fused ReLU
+  std::vector<float> slopes;  // kPreluAdd
+  kernels::S8AddParams s8add;
+  kernels::S8ResizeParams s8resize;
+  kernels::S8PreluAddParams s8prelu;  // a_neg_multiplier resolved to s8_neg by the engine
+  std::vector<std::int32_t> s8_neg;
 };
 
 struct Graph {
   std::vector<TensorDesc> tensors;
   std::vector<Op> ops;
   std::vector<ConvLayer> convs;
+  std::vector<S8ConvLayer> s8convs;
+  std::vector<QuantConvInfo> quant_convs;       // calibration graphs only
   std::vector<std::pair<int, int>> fft_shapes;  // (h, w) per plan
   int depth = -1, logits = -1, labels = -1;     // output tensors
   std::uint64_t total_macs() const;

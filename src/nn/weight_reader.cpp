@@ -20,6 +20,37 @@ Result<std::vector<float>> WeightReader::read(const std::string& name, std::size
   return out;
 }
 
+namespace {
+
+template <typename T>
+Result<std::vector<T>> read_typed(const Model* model, const std::string& name, std::size_t count,
+                                  DType dtype) {
+  std::vector<T> out(count, T{0});
+  if (model == nullptr) return out;
+  const TensorInfo* t = model->find(name);
+  if (t == nullptr) return not_found(model->source_name() + ": missing tensor '" + name + "'");
+  if (t->dtype != dtype || t->data.size() != count * sizeof(T)) {
+    return invalid_argument(model->source_name() + ": tensor '" + name + "' is " +
+                            dtype_name(t->dtype) + " of " + std::to_string(t->data.size()) +
+                            " bytes, the graph needs " + std::to_string(count) + " " +
+                            dtype_name(dtype) + " values");
+  }
+  std::memcpy(out.data(), t->data.data(), t->data.size());
+  return out;
+}
+
+}  // namespace
+
+Result<std::vector<std::int8_t>> WeightReader::read_i8(const std::string& name,
+                                                       std::size_t count) const {
+  return read_typed<std::int8_t>(model_, name, count, DType::kI8);
+}
+
+Result<std::vector<std::int32_t>> WeightReader::read_i32(const std::string& name,
+                                                         std::size_t count) const {
+  return read_typed<std::int32_t>(model_, name, count, DType::kI32);
+}
+
 Result<float> WeightReader::read_scalar(const std::string& name) const {
   PANONAV_ASSIGN_OR_RETURN(std::vector<float> v, read(name, 1));
   return model_ == nullptr ? 1.0f : v[0];

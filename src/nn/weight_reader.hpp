@@ -3,6 +3,7 @@
 // convolution weights to OHWI, eval-mode BatchNorm folded into the preceding convolution.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ class WeightReader {
   // Copies tensor `name` (F32, `count` elements) out of the mapping.
   Result<std::vector<float>> read(const std::string& name, std::size_t count) const;
   Result<float> read_scalar(const std::string& name) const;
+  // int8 files: tensor `name` of dtype I8 / I32 with `count` elements (zeros without a model).
+  Result<std::vector<std::int8_t>> read_i8(const std::string& name, std::size_t count) const;
+  Result<std::vector<std::int32_t>> read_i32(const std::string& name, std::size_t count) const;
   // OIHW [o][i][kh][kw] -> OHWI [o][kh][kw][i].
   static std::vector<float> oihw_to_ohwi(const std::vector<float>& w, int o, int i, int kh, int kw);
   // Folds BatchNorm `prefix` (eps 1e-5) into OHWI weights and bias of `out` channels:

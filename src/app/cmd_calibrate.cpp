@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: Apache-2.0
+// `panonav calibrate MODEL DIR --out RANGES.json [--limit N] [--threads N]`: runs an fp32 model
+// as the int8 graph's calibration graph (EngineOptions::calibrate) over the scenes of a
+// panonav-scenegen folder and writes the observed range of every tensor the int8 graph
+// quantises, plus how each int8 convolution is made from the fp32 tensors. tools/quantize.py
+// reads this file (docs/QUANTISATION.md, "Calibration").
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/cli_args.hpp"
+#include "app/commands.hpp"
+#include "eval/scene_folder.hpp"
+#include "eval/scene_images.hpp"
+#include "panonav/engine.hpp"
+#include "panonav/model.hpp"
+
+namespace panonav::app {
+namespace {
+
+constexpr const char* kUsage =
+    "panonav calibrate MODEL DIR --out RANGES.json [--limit N] [--threads N]";
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+// Enough digits for a double to round-trip.
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+int cmd_calibrate(int argc, char** argv) {
+  auto args = Args::parse(argc, argv, 2, {"out", "limit", "threads"}, {});
+  if (!args) return fail(args.status());
+  if (args->positional().size() != 2 || !args->has("out")) return usage(kUsage);
+  auto threads = args->get_int("threads", 1, 1, 256);
+  if (!threads) return fail(threads.status());
+  auto limit = args->get_int("limit", 0, 1, 100000000);
+  if (!limit) return fail(limit.status());
+  const std::string& model_path = args->positional()[0];
+  const std::string& dir = args->positional()[1];
+  const std::string out_path = args->get("out", "");
+
+  auto scenes = eval::list_scenes(dir);
+  if (!scenes) return fail(scenes.status());
+  if (args->has("limit") && scenes->size() > static_cast<std::size_t>(*limit)) {
+    scenes->resize(static_cast<std::size_t>(*limit));
+  }
+  auto model = Model::load(model_path);
+  if (!model) return fail(model.status());
+  const FredsnetConfig& cfg = model->config();
+  EngineOptions opts;
+  opts.threads = *threads;
+  opts.calibrate = true;
+  auto engine = Engine::create(*model, opts);
+  if (!engine) return fail(engine.status());
+
+  eval::SceneImages images = eval::SceneImages::create(cfg.input_w, cfg.input_h);
+  std::vector<float> input(static_cast<std::size_t>(cfg.input_w) * cfg.input_h * 3);
+  for (const eval::SceneFiles& f : *scenes) {
+    if (Status s = eval::read_scene_images(f, images); !s) return fail(s);
+    if (images.width != cfg.input_w || images.height != cfg.input_h) {
+      return fail(invalid_argument(f.rgb + ": the scene is " + std::to_string(images.width) + "x" +
+                                   std::to_string(images.height) + ", the model takes " +
+                                   std::to_string(cfg.input_w) + "x" +
+                                   std::to_string(cfg.input_h)));
+    }
+    for (std::size_t k = 0; k < input.size(); ++k) {
+      input[k] = static_cast<float>(images.rgb[k]) / 255.0f;
+    }
+    InferenceOutputs out;
+    if (Status s = engine->run(input.data(), 0, &out); !s) return fail(s);
+  }
+
+  std::FILE* fp = std::fopen(out_path.c_str(), "w");
+  if (fp == nullptr) return fail(io_error(out_path + ": cannot open for writing"));
+  std::fprintf(fp, "{\"model\": %s, \"scenes\": %s, \"frames\": %zu,\n \"activations\": {",
+               quoted(model_path).c_str(), quoted(dir).c_str(), scenes->size());
+  bool first = true;
+  for (const ActivationRange& r : engine->activation_ranges()) {
+    std::fprintf(fp, "%s\n  %s: {\"min\": %s, \"max\": %s, \"mean_min\": %s, \"mean_max\": %s}",
+                 first ? "" : ",", quoted(r.name).c_str(), number(r.min).c_str(),
+                 number(r.max).c_str(), number(r.mean_min).c_str(), number(r.mean_max).c_str());
+    first = false;
+  }
+  std::fprintf(fp, "},\n \"convs\": [");
+  first = true;
+  for (const QuantisedConv& c : engine->quantised_convs()) {
+    std::fprintf(fp,
+                 "%s\n  {\"store\": %s, \"bias\": %s, \"bn\": %s, \"bn_scale_only\": %s, "
+                 "\"input\": %s, \"group\": %s, \"output\": %s, \"prelu\": %s}",
+                 first ? "" : ",", quoted(c.store).c_str(), quoted(c.bias).c_str(),
+                 quoted(c.bn).c_str(), c.bn_scale_only ? "true" : "false", quoted(c.input).c_str(),
+                 quoted(c.group).c_str(), quoted(c.output).c_str(), quoted(c.prelu).c_str());
+    first = false;
+  }
+  std::fprintf(fp, "]}\n");
+  if (std::fclose(fp) != 0) return fail(io_error(out_path + ": write failed"));
+  std::printf("calibrated %zu tensors over %zu frames -> %s\n", engine->activation_ranges().size(),
+              scenes->size(), out_path.c_str());
+  return 0;
+}
+
+}  // namespace panonav::app
