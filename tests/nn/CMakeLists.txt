@@ -10,3 +10,5 @@ if(PANONAV_LONG_TESTS)
   set_tests_properties(nn_parity_published PROPERTIES LABELS long TIMEOUT 3600)
 endif()
 panonav_add_test(nn_engine_plan_test engine_plan_test.cpp)
+panonav_add_test(nn_int8_engine_test int8_engine_test.cpp
+                 ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp)
