@@ -22,6 +22,14 @@ using detail::fixed_round_shift;
 using detail::SpanCarver;
 
 constexpr int kLaneBudget = 64;
+
+// Integer arithmetic gives the same bits on every ISA, so the butterflies are compiled for
+// AVX-512 and AVX2 too and the loader picks one (GCC function multiversioning).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define PANONAV_FIXED_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define PANONAV_FIXED_CLONES
+#endif
 constexpr int kMaxStages = 16;
 constexpr int kTw = FixedRfft2Plan::kTwiddleBits;
 
@@ -145,6 +153,70 @@ Scratch carve_scratch(SpanCarver& carver, int h, int w, int channels) {
 // One Stockham DIF stage: y[(p r + t) stride + s] = round(tw(p t) * sum_j x[(j m + p) stride
 // + s] w_r^(j t) / 2^shift), shift = 30 (forward) or 30 + log2 r (inverse, which also uses the
 // conjugate roots). Butterfly sums are exact in int32 (the plan's bounds), products in int64.
+// Where the twiddle is exactly 1 (leg 0, and every leg of butterfly 0) the product is skipped:
+// round(v * 2^30 / 2^shift) is v itself (forward) or round(v / r) (inverse), the same bits.
+
+// One output leg: v times the twiddle (kTwiddle) or times 1, rounded by `shift`.
+template <bool kInverse, bool kTwiddle>
+inline void leg(std::int64_t vr, std::int64_t vi, std::int64_t wr, std::int64_t wi, int shift,
+                int log2_radix, std::int32_t& yr, std::int32_t& yi) {
+  if constexpr (kTwiddle) {
+    yr = static_cast<std::int32_t>(fixed_round_shift(vr * wr - vi * wi, shift));
+    yi = static_cast<std::int32_t>(fixed_round_shift(vr * wi + vi * wr, shift));
+  } else if constexpr (kInverse) {
+    yr = static_cast<std::int32_t>(fixed_round_shift(vr, log2_radix));
+    yi = static_cast<std::int32_t>(fixed_round_shift(vi, log2_radix));
+  } else {
+    (void)shift;
+    (void)log2_radix;
+    yr = static_cast<std::int32_t>(vr);
+    yi = static_cast<std::int32_t>(vi);
+  }
+}
+
+template <bool kInverse, bool kTwiddle>
+PANONAV_FIXED_CLONES void radix2(std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,
+                                 const std::int32_t* __restrict xi, std::int32_t* __restrict y0r,
+                                 std::int32_t* __restrict y0i, std::int32_t* __restrict y1r,
+                                 std::int32_t* __restrict y1i, std::int64_t wr, std::int64_t wi,
+                                 int shift) {
+  for (std::size_t i = 0; i < sl; ++i) {
+    const std::int64_t ar = xr[i], ai = xi[i], br = xr[i + ms], bi = xi[i + ms];
+    leg<kInverse, false>(ar + br, ai + bi, 0, 0, shift, 1, y0r[i], y0i[i]);
+    leg<kInverse, kTwiddle>(ar - br, ai - bi, wr, wi, shift, 1, y1r[i], y1i[i]);
+  }
+}
+
+template <bool kInverse, bool kTwiddle>
+PANONAV_FIXED_CLONES void radix4(std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,
+                                 const std::int32_t* __restrict xi, std::int32_t* __restrict y0r,
+                                 std::int32_t* __restrict y0i, std::int32_t* __restrict y1r,
+                                 std::int32_t* __restrict y1i, std::int32_t* __restrict y2r,
+                                 std::int32_t* __restrict y2i, std::int32_t* __restrict y3r,
+                                 std::int32_t* __restrict y3i, const std::int64_t* wr,
+                                 const std::int64_t* wi, int shift) {
+  const std::int64_t w1r = wr[1], w1i = wi[1], w2r = wr[2], w2i = wi[2], w3r = wr[3], w3i = wi[3];
+  for (std::size_t i = 0; i < sl; ++i) {
+    const std::int64_t a0r = xr[i], a0i = xi[i];
+    const std::int64_t a1r = xr[i + ms], a1i = xi[i + ms];
+    const std::int64_t a2r = xr[i + 2 * ms], a2i = xi[i + 2 * ms];
+    const std::int64_t a3r = xr[i + 3 * ms], a3i = xi[i + 3 * ms];
+    const std::int64_t t0r = a0r + a2r, t0i = a0i + a2i;
+    const std::int64_t t1r = a0r - a2r, t1i = a0i - a2i;
+    const std::int64_t t2r = a1r + a3r, t2i = a1i + a3i;
+    const std::int64_t t3r = a1r - a3r, t3i = a1i - a3i;
+    // Forward w_4 = -i: leg 1 = t1 - i t3, leg 3 = t1 + i t3; the inverse swaps them.
+    const std::int64_t fr = t1r + t3i, fi = t1i - t3r;
+    const std::int64_t gr = t1r - t3i, gi = t1i + t3r;
+    leg<kInverse, false>(t0r + t2r, t0i + t2i, 0, 0, shift, 2, y0r[i], y0i[i]);
+    leg<kInverse, kTwiddle>(kInverse ? gr : fr, kInverse ? gi : fi, w1r, w1i, shift, 2, y1r[i],
+                            y1i[i]);
+    leg<kInverse, kTwiddle>(t0r - t2r, t0i - t2i, w2r, w2i, shift, 2, y2r[i], y2i[i]);
+    leg<kInverse, kTwiddle>(kInverse ? fr : gr, kInverse ? fi : gi, w3r, w3i, shift, 2, y3r[i],
+                            y3i[i]);
+  }
+}
+
 template <bool kInverse>
 void run_stage(const Stage& st, std::size_t lanes, Split x, Split y) {
   const std::size_t sl = static_cast<std::size_t>(st.stride) * lanes;
@@ -153,8 +225,8 @@ void run_stage(const Stage& st, std::size_t lanes, Split x, Split y) {
   const std::size_t r = static_cast<std::size_t>(st.radix);
   for (int p = 0; p < st.m; ++p) {
     const std::size_t pu = static_cast<std::size_t>(p);
-    const std::int32_t* __restrict xr = x.re + pu * sl;
-    const std::int32_t* __restrict xi = x.im + pu * sl;
+    const std::int32_t* xr = x.re + pu * sl;
+    const std::int32_t* xi = x.im + pu * sl;
     std::int32_t* yr = y.re + r * pu * sl;
     std::int32_t* yi = y.im + r * pu * sl;
     std::int64_t wr[4] = {std::int64_t{1} << kTw, 0, 0, 0};
@@ -165,52 +237,19 @@ void run_stage(const Stage& st, std::size_t lanes, Split x, Split y) {
                        : st.tw_im[pu * (r - 1) + (t - 1)];
     }
     if (st.radix == 2) {
-      std::int32_t* __restrict y0r = yr;
-      std::int32_t* __restrict y0i = yi;
-      std::int32_t* __restrict y1r = yr + sl;
-      std::int32_t* __restrict y1i = yi + sl;
-      for (std::size_t i = 0; i < sl; ++i) {
-        const std::int64_t v0r = xr[i] + xr[i + ms], v0i = xi[i] + xi[i + ms];
-        const std::int64_t v1r = xr[i] - xr[i + ms], v1i = xi[i] - xi[i + ms];
-        y0r[i] = static_cast<std::int32_t>(fixed_round_shift(v0r * wr[0] - v0i * wi[0], shift));
-        y0i[i] = static_cast<std::int32_t>(fixed_round_shift(v0r * wi[0] + v0i * wr[0], shift));
-        y1r[i] = static_cast<std::int32_t>(fixed_round_shift(v1r * wr[1] - v1i * wi[1], shift));
-        y1i[i] = static_cast<std::int32_t>(fixed_round_shift(v1r * wi[1] + v1i * wr[1], shift));
+      if (p == 0) {
+        radix2<kInverse, false>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, 0, 0, shift);
+      } else {
+        radix2<kInverse, true>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, wr[1], wi[1], shift);
       }
       continue;
     }
-    std::int32_t* __restrict y0r = yr;
-    std::int32_t* __restrict y0i = yi;
-    std::int32_t* __restrict y1r = yr + sl;
-    std::int32_t* __restrict y1i = yi + sl;
-    std::int32_t* __restrict y2r = yr + 2 * sl;
-    std::int32_t* __restrict y2i = yi + 2 * sl;
-    std::int32_t* __restrict y3r = yr + 3 * sl;
-    std::int32_t* __restrict y3i = yi + 3 * sl;
-    for (std::size_t i = 0; i < sl; ++i) {
-      const std::int32_t a0r = xr[i], a0i = xi[i];
-      const std::int32_t a1r = xr[i + ms], a1i = xi[i + ms];
-      const std::int32_t a2r = xr[i + 2 * ms], a2i = xi[i + 2 * ms];
-      const std::int32_t a3r = xr[i + 3 * ms], a3i = xi[i + 3 * ms];
-      const std::int64_t t0r = a0r + a2r, t0i = a0i + a2i;
-      const std::int64_t t1r = a0r - a2r, t1i = a0i - a2i;
-      const std::int64_t t2r = a1r + a3r, t2i = a1i + a3i;
-      const std::int64_t t3r = a1r - a3r, t3i = a1i - a3i;
-      // Forward w_4 = -i: leg 1 = t1 - i t3, leg 3 = t1 + i t3; the inverse swaps them.
-      const std::int64_t fr = t1r + t3i, fi = t1i - t3r;
-      const std::int64_t gr = t1r - t3i, gi = t1i + t3r;
-      const std::int64_t v0r = t0r + t2r, v0i = t0i + t2i;
-      const std::int64_t v2r = t0r - t2r, v2i = t0i - t2i;
-      const std::int64_t v1r = kInverse ? gr : fr, v1i = kInverse ? gi : fi;
-      const std::int64_t v3r = kInverse ? fr : gr, v3i = kInverse ? fi : gi;
-      y0r[i] = static_cast<std::int32_t>(fixed_round_shift(v0r * wr[0] - v0i * wi[0], shift));
-      y0i[i] = static_cast<std::int32_t>(fixed_round_shift(v0r * wi[0] + v0i * wr[0], shift));
-      y1r[i] = static_cast<std::int32_t>(fixed_round_shift(v1r * wr[1] - v1i * wi[1], shift));
-      y1i[i] = static_cast<std::int32_t>(fixed_round_shift(v1r * wi[1] + v1i * wr[1], shift));
-      y2r[i] = static_cast<std::int32_t>(fixed_round_shift(v2r * wr[2] - v2i * wi[2], shift));
-      y2i[i] = static_cast<std::int32_t>(fixed_round_shift(v2r * wi[2] + v2i * wr[2], shift));
-      y3r[i] = static_cast<std::int32_t>(fixed_round_shift(v3r * wr[3] - v3i * wi[3], shift));
-      y3i[i] = static_cast<std::int32_t>(fixed_round_shift(v3r * wi[3] + v3i * wr[3], shift));
+    if (p == 0) {
+      radix4<kInverse, false>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, yr + 2 * sl, yi + 2 * sl,
+                              yr + 3 * sl, yi + 3 * sl, wr, wi, shift);
+    } else {
+      radix4<kInverse, true>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, yr + 2 * sl, yi + 2 * sl,
+                             yr + 3 * sl, yi + 3 * sl, wr, wi, shift);
     }
   }
 }

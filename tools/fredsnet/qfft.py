@@ -73,7 +73,7 @@ def radices(n):
     return out
 
 
-def _stage(xr, xi, r, m, stride, inverse):
+def _stage(xr, xi, r, m, stride, inverse, scaled=None, tw_bits=TW_BITS):
     """One Stockham DIF stage over x [n, L] (int64 holding int32): y[(p r + t) stride + s] =
     round(tw(p t) * sum_j x[(j m + p) stride + s] w_r^(j t) / (r if inverse else 1))."""
     lanes = xr.shape[1]
@@ -94,7 +94,9 @@ def _stage(xr, xi, r, m, stride, inverse):
             y1r, y1i, y3r, y3i = y3r, y3i, y1r, y1i
         vr = [t0r + t2r, y1r, t0r - t2r, y3r]
         vi = [t0i + t2i, y1i, t0i - t2i, y3i]
-    shift = TW_BITS + (int(r).bit_length() - 1 if inverse else 0)
+    if scaled is None:
+        scaled = inverse
+    shift = tw_bits + (int(r).bit_length() - 1 if scaled else 0)
     yr = np.empty((m, r, stride, lanes), dtype=np.int64)
     yi = np.empty_like(yr)
     for t in range(r):
@@ -102,6 +104,9 @@ def _stage(xr, xi, r, m, stride, inverse):
         wi = np.empty(m, dtype=np.int64)
         for p in range(m):
             wr[p], wi[p] = twiddle(p * t, r * m)
+        if tw_bits != TW_BITS:
+            wr = qsim.round_half_away(wr / float(1 << (TW_BITS - tw_bits))).astype(np.int64)
+            wi = qsim.round_half_away(wi / float(1 << (TW_BITS - tw_bits))).astype(np.int64)
         if inverse:
             wi = -wi
         wr = wr[:, None, None]
@@ -120,6 +125,42 @@ def complex_fft(xr, xi, inverse=False):
         xr, xi = _stage(xr, xi, r, m, stride, inverse)
         stride *= r
     return xr, xi
+
+
+def forward_int16(q, zero_point):
+    """The int16 alternative measured against forward() (not an engine kernel): x = (q - z) *
+    2^6 in int16, Q15 twiddles, every radix-r stage divides by r and the split by 2 (per-stage
+    scaling, the only schedule that keeps a full-scale DC inside int16), so the result is the
+    spectrum divided by H * W / 2^6 (one step = s_in * H * W / 2^6)."""
+    h, w, c = q.shape
+    n = w // 2
+    x = (q.astype(np.int64) - zero_point) << 6
+    zr = x[:, 0::2, :].transpose(1, 0, 2).reshape(n, h * c)
+    zi = x[:, 1::2, :].transpose(1, 0, 2).reshape(n, h * c)
+    stride = 1
+    for r in radices(n):
+        zr, zi = _stage(zr, zi, r, n // (stride * r), stride, False, True, 15)
+        stride *= r
+    bins = n + 1
+    xr = np.empty((bins, h * c), dtype=np.int64)
+    xi = np.empty_like(xr)
+    for k in range(bins):
+        ar, ai = zr[k % n], zi[k % n]
+        br, bi = zr[(n - k) % n], zi[(n - k) % n]
+        wr, wi = (int(qsim.round_half_away(v / 32768.0)) for v in twiddle(k, w))
+        er, ei = ar + br, ai - bi
+        orr, oi = ai + bi, br - ar
+        xr[k] = _rshift((er << 15) + wr * orr - wi * oi, 17)
+        xi[k] = _rshift((ei << 15) + wr * oi + wi * orr, 17)
+    cr = xr.reshape(bins, h, c).transpose(1, 0, 2).reshape(h, bins * c)
+    ci = xi.reshape(bins, h, c).transpose(1, 0, 2).reshape(h, bins * c)
+    stride = 1
+    for r in radices(h):
+        cr, ci = _stage(cr, ci, r, h // (stride * r), stride, False, True, 15)
+        stride *= r
+    out = np.concatenate([cr.reshape(h, bins, c), ci.reshape(h, bins, c)], axis=1)
+    assert np.abs(out).max(initial=0) < 2**15
+    return out
 
 
 def check_size(h, w):
@@ -201,12 +242,21 @@ def _octave(f):
     return 0 if f == 0 else int(f).bit_length()
 
 
+def _half_octave(f):
+    if f < 2:
+        return int(f)
+    e = int(f).bit_length() - 1
+    return 2 * e + ((int(f) >> (e - 1)) & 1)
+
+
 def band_map(h, w, kind="octave"):
     """uint8 [H, W/2+1]: the band of every bin. 'octave': (row octave, column octave) of the
     folded frequencies fy = min(k1, H - k1), fx = k, octave 0 = frequency 0, octave j >= 1 =
-    [2^(j-1), 2^j); 'rows' / 'cols': one of the two only; 'single': one band."""
+    [2^(j-1), 2^j); 'half': the same with half octaves ([2^e, 1.5 2^e), [1.5 2^e, 2^(e+1)));
+    'rows' / 'cols': one of the two only; 'single': one band."""
     bins = w // 2 + 1
     nbx = _octave(w // 2) + 1
+    nhx = _half_octave(w // 2) + 1
     out = np.zeros((h, bins), dtype=np.uint8)
     for k1 in range(h):
         by = _octave(min(k1, h - k1))
@@ -214,6 +264,8 @@ def band_map(h, w, kind="octave"):
             bx = _octave(k)
             if kind == "octave":
                 out[k1, k] = by * nbx + bx
+            elif kind == "half":
+                out[k1, k] = _half_octave(min(k1, h - k1)) * nhx + _half_octave(k)
             elif kind == "rows":
                 out[k1, k] = by
             elif kind == "cols":
@@ -267,8 +319,11 @@ class SpectralParams:
     s_a, z_a: the block input's int8 parameters; band_scale: [bands] float32 (real value of one
     int8 step of the spectrum in that band); s_out, z_out: the int8 output (r + a)."""
 
-    def __init__(self, h, w_img, w, b, slopes, s_a, z_a, band_scale, s_out, z_out, bmap):
+    def __init__(self, h, w_img, w, b, slopes, s_a, z_a, band_scale, s_out, z_out, bmap,
+                 spectrum_bits=8):
         check_size(h, w_img)
+        # The spectrum's integer range: int8 (the engine's) or int16 (measured alternative).
+        self.qmax = 127 if spectrum_bits == 8 else 32767
         self.h, self.w = h, w_img
         self.bmap = np.asarray(bmap, dtype=np.uint8)
         self.f = frac_bits(h, w_img)
@@ -280,7 +335,7 @@ class SpectralParams:
         self.s_a, self.z_a = s_a, int(z_a)
         s_x = np.float64(s_a) / float(1 << self.f)  # real value of one spectrum step
         nb = len(band_scale)
-        acc_room = 2**31 - 1 - cin * 127 * 127
+        acc_room = 2**31 - 1 - cin * 127 * self.qmax
         bs = np.asarray(band_scale, dtype=np.float32).copy()
         b = np.asarray(b, dtype=np.float64)
         for i in range(nb):
@@ -299,7 +354,7 @@ class SpectralParams:
         wsum = np.abs(self.w_q.astype(np.int64)).sum(axis=1)
         worst = 0.0
         for i in range(nb):
-            acc_max = (np.abs(self.bias_q[i]) + 127 * wsum).astype(np.float64)
+            acc_max = (np.abs(self.bias_q[i]) + self.qmax * wsum).astype(np.float64)
             a = acc_max * np.float64(bs[i]) * s_w.astype(np.float64) * np.maximum(1.0, np.abs(sl))
             worst = max(worst, float(a.max()))
         # Scale of the inverse's input: the worst accumulator of any band lands on INV_LIMIT.
@@ -321,7 +376,7 @@ def quantize_spectrum(spec, p):
     m = p.q_mult[bm, 0]
     n = p.q_mult[bm, 1]
     v = _rshift(spec.astype(np.int64) * m, n)
-    return np.clip(v, -127, 127).astype(np.int8)
+    return np.clip(v, -p.qmax, p.qmax).astype(np.int8 if p.qmax == 127 else np.int16)
 
 
 def mid_conv(qs, p):
