@@ -24,6 +24,11 @@ class CanTxQueue {
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
   const CanFrame& front() const { return ring_[head_].frame; }
+  // The scans of the oldest and the newest queued frame (valid when not empty), and the scan
+  // frames pushed now belong to.
+  std::uint64_t front_scan() const { return ring_[head_].scan; }
+  std::uint64_t back_scan() const { return ring_[(head_ + size_ - 1) % ring_.size()].scan; }
+  std::uint64_t current_scan() const { return scan_; }
   void pop();
   // Drops every queued frame of the oldest scan; returns how many frames went.
   size_t drop_oldest_scan();

@@ -148,11 +148,13 @@ Status SocketCanBus::flush() {
     const int err = errno;
     if (err == EAGAIN || err == EWOULDBLOCK) return Status::ok();  // later, never block
     if (err == ENOBUFS) {
+      cut_scan_ = queue_.front_scan();
       queue_.drop_oldest_scan();
       return Status::ok();
     }
     if (interface_gone(err)) {
       // What is queued is out of date by the time the interface is back.
+      if (queue_.back_scan() == queue_.current_scan()) cut_scan_ = queue_.current_scan();
       while (!queue_.empty()) queue_.drop_oldest_scan();
       close_socket();
       return io_error("SocketCAN '" + options_.interface + "' went down: " + errno_text(err));
@@ -170,6 +172,23 @@ Status SocketCanBus::send(const CanFrame& frame) {
   }
   if (frame.fd && !options_.fd) {
     return failed_precondition("SocketCAN '" + options_.interface + "' was opened without CAN FD");
+  }
+  if (fd_ < 0) {
+    Status s = maybe_reopen();
+    if (!s.is_ok()) {
+      // Nothing goes out while the interface is down, and a frame kept for later would be
+      // stale by the time it is back: its scan is dropped (and counted once).
+      if (cut_scan_ != queue_.current_scan()) {
+        cut_scan_ = queue_.current_scan();
+        ++counters_.scans_dropped;
+      }
+      ++counters_.frames_dropped;
+      return s;
+    }
+  }
+  if (queue_.current_scan() == cut_scan_) {
+    ++counters_.frames_dropped;
+    return flush();
   }
   queue_.push(frame);
   return flush();

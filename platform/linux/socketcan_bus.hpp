@@ -62,6 +62,9 @@ class SocketCanBus : public CanBus {
   int fd_ = -1;
   CanTxQueue queue_;
   CanBusCounters counters_;
+  // A scan that lost a frame (ENOBUFS, interface down): its remaining frames are dropped too,
+  // since the receiver rejects an incomplete scan anyway.
+  std::uint64_t cut_scan_ = UINT64_MAX;
   bool faulted_ = false;
   std::chrono::steady_clock::time_point last_open_try_{};
 };
