@@ -34,3 +34,10 @@ foreach(area base kernels fft model nn vision app nav can scenegen eval camera d
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Tests against the real kernel drivers (vivid, vcan), built to run inside the VM that
+# tests/vm/run-vm-tests.sh boots; never registered with CTest (docs/TESTING.md).
+option(PANONAV_BUILD_VM_TESTS "Build the in-VM test programs of tests/vm (vivid, vcan)" OFF)
+if(PANONAV_BUILD_VM_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vm/CMakeLists.txt)
+  add_subdirectory(vm)
+endif()
