@@ -64,13 +64,22 @@ if [ ! -f "$kdir/ready" ]; then
   say "fetching the kernel package"
   rm -rf "$kdir"
   mkdir -p "$kdir/deb"
-  # apt's download sandbox user cannot write into a root-owned build folder; say nothing of it.
-  (cd "$kdir/deb" && apt-get download -q linux-image-amd64 2>&1 | grep -v '^W: Download is performed unsandboxed' || true)
-  meta=$(ls "$kdir"/deb/linux-image-amd64_*.deb 2>/dev/null) || die "apt-get download linux-image-amd64 failed"
+  # download PKG: the .deb into $kdir/deb, once more after an apt-get update if the package
+  # lists are too old to know it; prints its path. (apt's sandbox user cannot write into a
+  # root-owned build folder: its warning about that says nothing.)
+  download() {
+    local try
+    for try in 1 2; do
+      (cd "$kdir/deb" && apt-get download -q "$1" 2>&1 | grep -v 'unsandboxed' >&2) || true
+      if ls "$kdir"/deb/"$1"_*.deb 2>/dev/null; then return 0; fi
+      [ "$try" = 2 ] || apt-get update -qq >&2
+    done
+    die "apt-get download $1 failed"
+  }
+  meta=$(download linux-image-amd64)
   image=$(dpkg-deb -f "$meta" Depends | grep -o 'linux-image-[0-9][^ ,(]*' | head -n1)
   [ -n "$image" ] || die "no kernel image in the Depends of $meta"
-  (cd "$kdir/deb" && apt-get download -q "$image" 2>&1 | grep -v '^W: Download is performed unsandboxed' || true)
-  deb=$(ls "$kdir"/deb/"${image}"_*.deb 2>/dev/null) || die "apt-get download $image failed"
+  deb=$(download "$image")
   # Only the kernel and the module folders the tests need (drivers/media, CAN, qdiscs).
   dpkg-deb --fsys-tarfile "$deb" | tar -x -C "$kdir" --wildcards --no-anchored \
     './boot/vmlinuz-*' '*/modules.order' '*/modules.builtin*' '*/kernel/drivers/media/*' \
@@ -132,7 +141,7 @@ if [ -w /dev/kvm ]; then accel=(-accel kvm -accel tcg); fi
 console=$work/console.log
 say "booting (time limit $limit s)"
 set +e
-timeout --kill-after=10 "$limit" qemu-system-x86_64 "${accel[@]}" -m 512 -smp 2 -nodefaults \
+timeout --kill-after=10 "$limit" qemu-system-x86_64 "${accel[@]}" ${PANONAV_VM_QEMU_EXTRA:-} -m 512 -smp 2 -nodefaults \
   -display none -serial stdio -no-reboot -kernel "$vmlinuz" -initrd "$work/initrd.gz" \
   -append "console=ttyS0 panic=-1 quiet" </dev/null | tr -d '\r' | tee "$console"
 qemu_rc=${PIPESTATUS[0]}

@@ -95,6 +95,13 @@ std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {
   return h;
 }
 
+// A status for the console: vivid offers some 60 formats, all of which the refusal lists.
+std::string shown(const panonav::Status& s) {
+  const std::string t = s.to_string();
+  return t.size() <= 240 ? t
+                         : t.substr(0, 240) + " ... (" + std::to_string(t.size()) + " characters)";
+}
+
 // Takes the next frame, retrying on timeouts for up to `limit`.
 panonav::Status next_frame(V4l2Camera& cam, Frame* f, std::chrono::milliseconds limit = 5000ms) {
   const auto end = std::chrono::steady_clock::now() + limit;
@@ -252,7 +259,7 @@ TEST(VividV4l2, RefusesUnsupportedFormatAndSizeClearly) {
     auto cam = make(options(PixelFormat::kMjpeg, 640, 360));
     ASSERT_TRUE(cam);
     const panonav::Status s = cam->start();
-    std::printf("MJPEG: %s\n", s.to_string().c_str());
+    std::printf("MJPEG: %s\n", shown(s).c_str());
     ASSERT_FALSE(s.is_ok());
     EXPECT_EQ(s.code(), panonav::StatusCode::kUnsupported);
     const std::string& m = s.message();
@@ -265,7 +272,7 @@ TEST(VividV4l2, RefusesUnsupportedFormatAndSizeClearly) {
     auto cam = make(options(PixelFormat::kYuyv, 333, 111));
     ASSERT_TRUE(cam);
     const panonav::Status s = cam->start();
-    std::printf("333x111: %s\n", s.to_string().c_str());
+    std::printf("333x111: %s\n", shown(s).c_str());
     ASSERT_FALSE(s.is_ok());
     EXPECT_EQ(s.code(), panonav::StatusCode::kUnsupported);
     EXPECT_NE(s.message().find("333x111"), std::string::npos) << s.message();
