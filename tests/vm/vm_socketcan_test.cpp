@@ -297,7 +297,13 @@ TEST_F(VcanSocketCan, FloodOnSlowInterfaceEnobufsDropsOldestNeverBlocks) {
   panonav::CanScanSender sender(**bus, {kBase, false});
 
   constexpr int kScans = 300;
+  // Made before the flood, so that nothing in the loop but the sends touches the kernel.
   std::map<std::uint32_t, SectorScan> by_time_ms;  // sequences wrap at 256, time stamps not
+  for (int k = 0; k < kScans; ++k) {
+    by_time_ms[static_cast<std::uint32_t>(k + 1)] =
+        make_scan(72, static_cast<std::uint32_t>(k), 1'000'000ull * (k + 1),
+                  0.01f * static_cast<float>(k % 50 + 1));
+  }
   std::chrono::nanoseconds worst{0};
   size_t pushed = 0;
   // A thread that blocks in the kernel is switched out voluntarily; one that only runs long
@@ -306,10 +312,7 @@ TEST_F(VcanSocketCan, FloodOnSlowInterfaceEnobufsDropsOldestNeverBlocks) {
   rusage before{};
   ASSERT_EQ(::getrusage(RUSAGE_THREAD, &before), 0);
   const auto flood_start = std::chrono::steady_clock::now();
-  for (int k = 0; k < kScans; ++k) {
-    SectorScan s = make_scan(72, static_cast<std::uint32_t>(k), 1'000'000ull * (k + 1),
-                             0.01f * static_cast<float>(k % 50 + 1));
-    by_time_ms[static_cast<std::uint32_t>(s.timestamp_ns / 1000000u)] = s;
+  for (const auto& [ms, s] : by_time_ms) {
     const auto t0 = std::chrono::steady_clock::now();
     const panonav::Status st = sender.send(s);
     worst = std::max(worst, std::chrono::steady_clock::now() - t0);

@@ -5,7 +5,6 @@
 #include <linux/videodev2.h>
 #include <signal.h>
 #include <sys/ioctl.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -16,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "replay/can_log_bus.hpp"
@@ -61,17 +61,43 @@ std::string set_frame_rate(const std::string& device, int fps) {
   return why;
 }
 
-int can_receivers(const std::string& iface) {
+namespace {
+
+// The entries of /proc/net/can/rcvlist_all (receivers without a filter, such as candump's) on
+// `iface`: "   vcan0     000    00000000  <func>  <data>  <matches>  raw".
+struct Receivers {
+  int count = 0;
+  long matches = 0;  // frames the kernel delivered to their sockets
+};
+
+Receivers all_receivers(const std::string& iface) {
   std::ifstream in("/proc/net/can/rcvlist_all");
-  int n = 0;
+  Receivers r;
   std::string line;
   while (std::getline(in, line)) {
-    if (line.find(" " + iface + " ") != std::string::npos &&
-        line.find("no entry") == std::string::npos) {
-      ++n;
+    std::istringstream words(line);
+    std::string dev, id, mask, func, data, ident;
+    long matches = 0;
+    if (words >> dev >> id >> mask >> func >> data >> matches >> ident && dev == iface) {
+      ++r.count;
+      r.matches += matches;
     }
   }
+  return r;
+}
+
+long lines_in(const std::string& path) {
+  std::ifstream in(path);
+  long n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
   return n;
+}
+
+}  // namespace
+
+int can_receivers(const std::string& iface) {
+  return all_receivers(iface).count;
 }
 
 Candump::Candump(std::string iface) : iface_(std::move(iface)) {
@@ -114,20 +140,21 @@ std::string Candump::start() {
 std::vector<LoggedFrame> Candump::stop(std::vector<std::string>* bad) {
   std::vector<LoggedFrame> frames;
   if (pid_ > 0) {
-    // SIGINT ends candump at once, with frames still unread on its socket: first wait until the
-    // log has not grown for 300 ms.
-    long size = -1;
+    // SIGINT ends candump at once, with frames still unread on its socket. So first wait until
+    // it has logged every frame the kernel delivered to it (candump is the only receiver
+    // without a filter while it runs) and nothing new has come for 200 ms.
+    long seen = -1;
     auto quiet_since = std::chrono::steady_clock::now();
     (void)wait_until(
         [&] {
-          struct stat st {};
-          const long now_size = ::stat(log_.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
+          const long logged = lines_in(log_);
           const auto now = std::chrono::steady_clock::now();
-          if (now_size != size) {
-            size = now_size;
+          if (logged != seen) {
+            seen = logged;
             quiet_since = now;
           }
-          return now - quiet_since >= std::chrono::milliseconds(300);
+          return logged >= all_receivers(iface_).matches &&
+                 now - quiet_since >= std::chrono::milliseconds(200);
         },
         std::chrono::seconds(10));
     ::kill(pid_, SIGINT);

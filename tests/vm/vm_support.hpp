@@ -50,7 +50,8 @@ class Candump {
 
   // Empty on success, otherwise what went wrong.
   std::string start();
-  // Waits until the log has been quiet for 300 ms, ends candump with SIGINT, parses the log. Lines
+  // Waits until candump has logged every frame the kernel delivered to it, ends it with SIGINT
+  // and parses the log. Lines
   // that do not parse go to *bad when it is given.
   std::vector<LoggedFrame> stop(std::vector<std::string>* bad = nullptr);
   const std::string& log_path() const { return log_; }
