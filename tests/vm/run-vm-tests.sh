@@ -196,6 +196,7 @@ while IFS= read -r line; do
       ;;
   esac
 done <"$console"
+[ -z "$current" ] || result FAIL "$current (did not finish)"
 for t in "${tests[@]}"; do
   [ -n "${ran[$t]:-}" ] || result FAIL "$t (never started)"
 done
