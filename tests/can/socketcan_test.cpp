@@ -148,7 +148,15 @@ TEST(SocketCan, VcanEndToEndWithCandump) {
     std::string line;
     while (std::getline(in, line)) {
       const auto p = line.find(") ");
-      if (p != std::string::npos) dumped.push_back(line.substr(p + 2));
+      if (p == std::string::npos) continue;
+      // Kernels since 6.0 mark received CAN FD frames with CANFD_FDF (0x4) in their flags, which
+      // candump prints in the nibble after "##"; our own lines write 0 there.
+      const auto flags = line.find("##");
+      if (flags != std::string::npos && flags + 2 < line.size() && line[flags + 2] >= '4' &&
+          line[flags + 2] <= '7') {
+        line[flags + 2] = static_cast<char>(line[flags + 2] - 4);
+      }
+      dumped.push_back(line.substr(p + 2));
     }
     std::vector<std::string> ours;
     for (const auto& f : received) {

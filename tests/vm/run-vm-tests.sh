@@ -17,6 +17,10 @@ build=${PANONAV_VM_BUILD:-build-vm}
 limit=${PANONAV_VM_TIMEOUT:-420}
 work=$build/vm
 tests=(vm_v4l2_test vm_socketcan_test vm_daemon_test)
+# Unit-test programs whose real-kernel parts skip on the build machine (no vcan): here they run.
+unit_tests=(can/socketcan_test)
+unit_names=("${unit_tests[@]##*/}")
+programs=("${tests[@]}" "${unit_names[@]}")
 start=$(date +%s)
 say() { echo "vm: $* ($(($(date +%s) - start)) s)"; }
 die() {
@@ -51,11 +55,13 @@ fi
 
 # --- the test programs -----------------------------------------------------------------------
 if [ "$do_build" = 1 ]; then
-  say "building ${tests[*]} panonav_cli in $build"
+  say "building ${programs[*]} panonav_cli in $build"
   cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPANONAV_BUILD_VM_TESTS=ON >/dev/null
-  nice -n 10 cmake --build "$build" -j"$(nproc)" --target "${tests[@]}" panonav_cli
+  nice -n 10 cmake --build "$build" -j"$(nproc)" --target "${programs[@]}" panonav_cli
 fi
-for t in "${tests[@]}"; do [ -x "$build/tests/vm/$t" ] || die "$build/tests/vm/$t is not built"; done
+for t in "${tests[@]/#/vm/}" "${unit_tests[@]}"; do
+  [ -x "$build/tests/$t" ] || die "$build/tests/$t is not built"
+done
 [ -x "$build/panonav" ] || die "$build/panonav is not built"
 
 # --- the kernel: Debian's linux-image-amd64, fetched with apt, kept in $work/kernel -----------
@@ -124,13 +130,15 @@ copy_program() {
     [ -e "$stage$lib" ] || install -D -m 755 "$(readlink -f "$lib")" "$stage$lib"
   done
 }
-for t in "${tests[@]}"; do copy_program "$build/tests/vm/$t" "/opt/panonav/bin/$t"; done
+for t in "${tests[@]/#/vm/}" "${unit_tests[@]}"; do
+  copy_program "$build/tests/$t" "/opt/panonav/bin/${t##*/}"
+done
 copy_program "$build/panonav" /opt/panonav/bin/panonav
 for p in candump cansend stdbuf; do copy_program "$(command -v $p)" "/usr/bin/$p"; done
 copy_program /usr/libexec/coreutils/libstdbuf.so /usr/libexec/coreutils/libstdbuf.so
 for p in ip tc; do copy_program "$(command -v $p)" "/usr/sbin/$p"; done
 cp models/demo-lite.safetensors "$stage/opt/panonav/models/"
-printf '%s\n' "${tests[@]}" >"$stage/opt/panonav/tests"
+printf '%s\n' "${programs[@]}" >"$stage/opt/panonav/tests"
 install -m 755 tests/vm/init.sh "$stage/init"
 (cd "$stage" && find . | cpio -o -H newc --quiet | gzip -1) >"$work/initrd.gz"
 say "initramfs $(du -h "$work/initrd.gz" | cut -f1)"
@@ -197,7 +205,7 @@ while IFS= read -r line; do
   esac
 done <"$console"
 [ -z "$current" ] || result FAIL "$current (did not finish)"
-for t in "${tests[@]}"; do
+for t in "${programs[@]}"; do
   [ -n "${ran[$t]:-}" ] || result FAIL "$t (never started)"
 done
 if ! grep -q '^VM-DONE' "$console"; then
