@@ -9,7 +9,8 @@
 # Usage (as root, from anywhere): tests/vm/run-vm-tests.sh [--no-build]
 #   --no-build   use the programs already in the build folder
 # Environment: PANONAV_VM_BUILD (build folder, default build-vm), PANONAV_VM_TIMEOUT (seconds
-# the guest may run, default 420), CI=true (apt-get update before installing).
+# the guest may run, default 420), PANONAV_VM_QEMU_EXTRA (more qemu options, e.g. "-cpu max"),
+# CI=true (apt-get update before installing). docs/TESTING.md says what each test proves.
 # Exit status: 0 when every test passed; 1 on any failure, a missing result or a time-out.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
