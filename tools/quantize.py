@@ -12,7 +12,9 @@
    activation). The engine is thus the single source of the tensor names and the folding
    rules; this script does not re-derive the graph. (--ranges reuses such a file.)
 2. Activation parameters: qsim.activation_params over each tensor's range: "minmax" (the
-   extreme over all frames) or "mean" (per-frame minimum and maximum averaged over frames).
+   extremes over all frames), "mean" (per-frame minimum and maximum averaged over frames),
+   "p999" / "p9999" (per-frame 0.1/99.9 % or 0.01/99.99 % quantiles averaged over frames).
+   The network's two outputs always keep their full range (OUTPUTS).
 3. Weights: every BatchNorm folded into its convolution(s) as the engine folds it (in float64,
    rounded to float32), weights symmetric per output channel (qsim.quantize_weights; the convs
    of one group, FastFC's conv_ll and conv_gl, share one scale per output channel), biases
@@ -78,8 +80,12 @@ OUTPUTS = ("DepthEstimator.outDepthConv", "SemanticSegmentator.outSemanticConv")
 def activation_table(ranges, mode):
     acts = {}
     for name, r in ranges["activations"].items():
-        full = mode == "minmax" or name in OUTPUTS
-        lo, hi = (r["min"], r["max"]) if full else (r["mean_min"], r["mean_max"])
+        if mode == "minmax" or name in OUTPUTS:
+            lo, hi = r["min"], r["max"]
+        elif mode == "mean":
+            lo, hi = r["mean_min"], r["mean_max"]
+        else:  # p999, p9999: per-frame quantiles averaged over the frames
+            lo, hi = r[mode + "_lo"], r[mode + "_hi"]
         scale, zp = qsim.activation_params(lo, hi)
         acts[name] = [np.float32(scale), int(zp)]
     return acts
@@ -183,7 +189,7 @@ def main(argv=None):
     ap.add_argument("--calib", help="scenegen folder of calibration frames")
     ap.add_argument("--out", required=True)
     ap.add_argument("--limit", type=int, default=0, help="calibrate on the first N scenes")
-    ap.add_argument("--range", choices=("minmax", "mean"), default="minmax")
+    ap.add_argument("--range", choices=("minmax", "mean", "p999", "p9999"), default="minmax")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--panonav", default=os.path.join(
         os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "panonav"))

@@ -30,6 +30,8 @@ struct ActivationRange {
   std::string name;
   double min = 0.0, max = 0.0;            // over all frames
   double mean_min = 0.0, mean_max = 0.0;  // per-frame minimum and maximum, averaged
+  // Per-frame quantiles (0.1 % / 99.9 % and 0.01 % / 99.99 % of the tensor's values), averaged.
+  double p999_lo = 0.0, p999_hi = 0.0, p9999_lo = 0.0, p9999_hi = 0.0;
   std::uint64_t frames = 0;
 };
 

@@ -89,9 +89,13 @@ int cmd_calibrate(int argc, char** argv) {
                quoted(model_path).c_str(), quoted(dir).c_str(), scenes->size());
   bool first = true;
   for (const ActivationRange& r : engine->activation_ranges()) {
-    std::fprintf(fp, "%s\n  %s: {\"min\": %s, \"max\": %s, \"mean_min\": %s, \"mean_max\": %s}",
+    std::fprintf(fp,
+                 "%s\n  %s: {\"min\": %s, \"max\": %s, \"mean_min\": %s, \"mean_max\": %s, "
+                 "\"p999_lo\": %s, \"p999_hi\": %s, \"p9999_lo\": %s, \"p9999_hi\": %s}",
                  first ? "" : ",", quoted(r.name).c_str(), number(r.min).c_str(),
-                 number(r.max).c_str(), number(r.mean_min).c_str(), number(r.mean_max).c_str());
+                 number(r.max).c_str(), number(r.mean_min).c_str(), number(r.mean_max).c_str(),
+                 number(r.p999_lo).c_str(), number(r.p999_hi).c_str(), number(r.p9999_lo).c_str(),
+                 number(r.p9999_hi).c_str());
     first = false;
   }
   std::fprintf(fp, "},\n \"convs\": [");

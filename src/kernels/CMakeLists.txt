@@ -20,6 +20,8 @@ set(panonav_kernels_sources
   reference/s8_normalize_rgb__scalar.cpp
   reference/s8_maxpool3x3s2p1__scalar.cpp
   reference/s8_resize_bilinear__scalar.cpp
+  reference/s8_resize_sum__scalar.cpp
+  reference/s8_pointwise_dispatch.cpp
   reference/s8_prelu_add__scalar.cpp
   reference/s8_quantize_f32__scalar.cpp
   reference/s8_argmax_u8__scalar.cpp)
@@ -37,6 +39,13 @@ if(PANONAV_ARCH_X86)
        x86/s8_conv2d_ukernel__avx512vnni.cpp)
   set_source_files_properties(x86/s8_conv2d_ukernel__avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2")
+  # Integer-only loops (s8_pointwise_body.hpp); no float is computed in these files, and
+  # contraction is off so that it stays so whatever the flags imply.
+  list(APPEND panonav_kernels_sources x86/s8_pointwise__avx2.cpp x86/s8_pointwise__avx512.cpp)
+  set_source_files_properties(x86/s8_pointwise__avx2.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+  set_source_files_properties(x86/s8_pointwise__avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-mavx2;-ffp-contract=off")
   set_source_files_properties(x86/s8_conv2d_ukernel__avx512vnni.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni;-mavx2")
 elseif(PANONAV_ARCH_ARM64)

@@ -8,6 +8,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include <span>
+
+#include "kernels/dispatch.hpp"
 #include "kernels/pointwise.hpp"
 #include "kernels/s8_add.hpp"
 #include "panonav/status.hpp"
@@ -45,6 +48,38 @@ Status s8_resize_params(ResizeMode mode, float scale_factor, float in_scale,
 void s8_resize_bilinear__scalar(const S8View& in, const S8View& out, const S8ResizeParams& p,
                                 int row_begin, int row_end);
 
+// One axis of the resize rule above: source indices i0, i1 and Q11 weights w0 + w1 = 2048.
+struct S8ResizeTap {
+  int i0, i1;
+  std::int32_t w0, w1;
+};
+S8ResizeTap s8_resize_tap(int dst, int in_size, int out_size, ResizeMode mode, float scale_factor);
+
+// A weighted sum of resampled tensors, requantised once: the heads' sum of upsampled
+// mediators, out = sum_i alpha_i * resize(in_i), fused as the fp32 graph fuses it.
+//   acc_i = as s8_resize_bilinear__scalar (Q22 weights, |acc_i| < 2^30, int32)
+//   out   = clamp(out_zero_point + round(sum_i acc_i * multiplier_i, rshift), -128, 127)
+// the sum in int64, one rounding (ties away from zero). multiplier_i stands for
+// alpha_i * s_i / s_out / 2^22 on one common shift chosen so that the largest |multiplier| is
+// in [2^27, 2^28]: every product is below 2^58, so up to 16 inputs cannot overflow.
+inline constexpr int kS8ResizeSumMaxInputs = 16;
+struct S8ResizeSumParams {
+  ResizeMode mode = ResizeMode::kAlignCorners;
+  float scale_factor = 1.0f;  // kHalfPixel only
+  int inputs = 0;
+  std::int32_t in_zero_point[kS8ResizeSumMaxInputs] = {};
+  std::int32_t multiplier[kS8ResizeSumMaxInputs] = {};
+  int rshift = 1;
+  std::int32_t out_zero_point = 0;
+};
+// in_scales[i], alphas[i] for `inputs` inputs; fails if a factor is not finite or the shift
+// would leave [1, 62].
+Status s8_resize_sum_params(ResizeMode mode, float scale_factor, int inputs, const float* in_scales,
+                            const std::int32_t* in_zero_points, const float* alphas,
+                            float out_scale, std::int32_t out_zero_point, S8ResizeSumParams* out);
+void s8_resize_sum__scalar(const S8View* in, const S8View& out, const S8ResizeSumParams& p,
+                           int row_begin, int row_end);
+
 // PReLU on a, then a residual add, both in the one rounding of s8_add:
 //   t   = (a - a_zp) * (a < a_zp ? a_neg_multiplier[c] : a_multiplier) + (b - b_zp) * b_multiplier
 //   out = clamp(out_zero_point + round(t, rshift), -128, 127)
@@ -73,5 +108,33 @@ void s8_dequantize_f32__scalar(const S8View& in, float scale, std::int32_t zero_
 // labels[y * w + x] = index of the first maximum over channels of int8 values (the argmax of
 // the real values too: one positive scale per tensor keeps the order).
 void s8_argmax_u8__scalar(const S8View& in, std::uint8_t* labels, int row_begin, int row_end);
+
+// The fast variants of the heavy operators (same bits as the references, tested), chosen by
+// the start-up ISA: every tap precomputed once (s8_resize_taps), integer loops compiled with
+// the ISA's flags. "scalar" is the portable build of the same loops.
+using S8ResizeFn = void (*)(const S8View& in, const S8View& out, const S8ResizeParams& p,
+                            const S8ResizeTap* xtaps, const S8ResizeTap* ytaps, int row_begin,
+                            int row_end);
+using S8ResizeSumFn = void (*)(const S8View* in, const S8View& out, const S8ResizeSumParams& p,
+                               const S8ResizeTap* const* xtaps, const S8ResizeTap* const* ytaps,
+                               int row_begin, int row_end);
+using S8AddFn = void (*)(const S8View& a, const S8View& b, const S8View& out, const S8AddParams& p,
+                         int row_begin, int row_end);
+using S8PreluAddFn = void (*)(const S8View& a, const S8View& b, const S8View& out,
+                              const S8PreluAddParams& p, int row_begin, int row_end);
+struct S8PointwiseKernels {
+  const char* isa;
+  S8ResizeFn resize;
+  S8ResizeSumFn resize_sum;
+  S8AddFn add;
+  S8PreluAddFn prelu_add;
+};
+// The variant for `isa` (kScalar, kAvx2, kAvx512 on x86-64; others get the portable one).
+const S8PointwiseKernels& s8_pointwise_kernels(Isa isa);
+// Every variant compiled in (for tests).
+std::span<const S8PointwiseKernels> s8_pointwise_variants();
+// taps[d] = s8_resize_tap(d, in_size, out_size, mode, scale_factor) for d < out_size.
+void s8_resize_taps(int in_size, int out_size, ResizeMode mode, float scale_factor,
+                    S8ResizeTap* taps);
 
 }  // namespace panonav::kernels

@@ -2,6 +2,7 @@
 #include "panonav/engine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <limits>
 #include <utility>
@@ -43,7 +44,10 @@ void finish_graph(Graph& g, int threads) {
   const int last = static_cast<int>(g.ops.size()) - 1;
   for (int i = 0; i <= last; ++i) {
     const Op& op = g.ops[static_cast<std::size_t>(i)];
-    for (int t : {op.in.tensor, op.in2.tensor, op.out.tensor, op.residual.tensor, op.scratch}) {
+    std::vector<int> used = {op.in.tensor, op.in2.tensor, op.out.tensor, op.residual.tensor,
+                             op.scratch};
+    for (const nn::TensorRef& r : op.inputs) used.push_back(r.tensor);
+    for (int t : used) {
       if (t < 0) continue;
       nn::TensorDesc& d = g.tensors[static_cast<std::size_t>(t)];
       if (d.first_op < 0) d.first_op = i;
@@ -87,12 +91,15 @@ struct Engine::Impl {
   std::vector<nn::ConvRunner> convs;
   std::vector<nn::S8ConvRunner> s8convs;
   nn::GraphMode mode = nn::GraphMode::kFp32;
+  const kernels::S8PointwiseKernels* s8pw = nullptr;
   // Calibration: per tensor, this frame's and all frames' ranges; per op, whether its output
   // is observed (a later op rewriting the same channels supersedes it).
   std::vector<float> frame_min, frame_max;
-  std::vector<ActivationRange> ranges;  // one per quantised tensor
-  std::vector<int> range_of;            // tensor -> index into ranges, -1
-  std::vector<bool> observe;            // per op
+  std::vector<std::array<float, 4>> frame_q;  // p999 lo/hi, p9999 lo/hi of this frame
+  std::vector<float> values;                  // calibration scratch
+  std::vector<ActivationRange> ranges;        // one per quantised tensor
+  std::vector<int> range_of;                  // tensor -> index into ranges, -1
+  std::vector<bool> observe;                  // per op
   std::vector<QuantisedConv> quant_convs;
   std::unique_ptr<ThreadPool> pool;
   std::vector<LayerProfile> profile;
@@ -191,21 +198,34 @@ void Engine::Impl::run_s8_op(const Op& op, const float* rgb, std::size_t row_str
     }
     case OpKind::kResize: {
       const kernels::S8View in = s8view(op.in), out = s8view(op.out);
-      for_rows(out.h, [&](int b, int e) {
-        kernels::s8_resize_bilinear__scalar(in, out, op.s8resize, b, e);
-      });
+      const kernels::S8ResizeTap* xt = op.taps.data();
+      const kernels::S8ResizeTap* yt = xt + out.w;
+      for_rows(out.h, [&](int b, int e) { s8pw->resize(in, out, op.s8resize, xt, yt, b, e); });
       break;
     }
     case OpKind::kAdd: {
       const kernels::S8View a = s8view(op.in), b2 = s8view(op.in2), out = s8view(op.out);
-      for_rows(out.h, [&](int b, int e) { kernels::s8_add__scalar(a, b2, out, op.s8add, b, e); });
+      for_rows(out.h, [&](int b, int e) { s8pw->add(a, b2, out, op.s8add, b, e); });
       break;
     }
     case OpKind::kPreluAdd: {
       const kernels::S8View a = s8view(op.in), b2 = s8view(op.in2), out = s8view(op.out);
       kernels::S8PreluAddParams p = op.s8prelu;
       p.a_neg_multiplier = op.s8_neg.data();
-      for_rows(out.h, [&](int b, int e) { kernels::s8_prelu_add__scalar(a, b2, out, p, b, e); });
+      for_rows(out.h, [&](int b, int e) { s8pw->prelu_add(a, b2, out, p, b, e); });
+      break;
+    }
+    case OpKind::kResizeSum: {
+      kernels::S8View ins[kernels::kS8ResizeSumMaxInputs];
+      for (std::size_t i = 0; i < op.inputs.size(); ++i) ins[i] = s8view(op.inputs[i]);
+      const kernels::S8View out = s8view(op.out);
+      const kernels::S8ResizeTap* xt[kernels::kS8ResizeSumMaxInputs];
+      const kernels::S8ResizeTap* yt[kernels::kS8ResizeSumMaxInputs];
+      for (std::size_t i = 0; i < op.inputs.size(); ++i) {
+        xt[i] = op.taps.data() + i * static_cast<std::size_t>(out.w + out.h);
+        yt[i] = xt[i] + out.w;
+      }
+      for_rows(out.h, [&](int b, int e) { s8pw->resize_sum(ins, out, op.s8rsum, xt, yt, b, e); });
       break;
     }
     case OpKind::kQuantize: {
@@ -279,18 +299,37 @@ void Engine::Impl::record(const Op& op) {
   const int r = range_of[static_cast<std::size_t>(t)];
   if (r < 0) return;
   const kernels::F32View v = view(op.out);
-  float lo = frame_min[static_cast<std::size_t>(r)], hi = frame_max[static_cast<std::size_t>(r)];
+  const auto ri = static_cast<std::size_t>(r);
+  float lo = frame_min[ri], hi = frame_max[ri];
+  values.clear();
   for (int y = 0; y < v.h; ++y) {
     for (int x = 0; x < v.w; ++x) {
       const float* p = v.at(y, x);
       for (int c = 0; c < v.c; ++c) {
         lo = std::min(lo, p[c]);
         hi = std::max(hi, p[c]);
+        values.push_back(p[c]);
       }
     }
   }
-  frame_min[static_cast<std::size_t>(r)] = lo;
-  frame_max[static_cast<std::size_t>(r)] = hi;
+  frame_min[ri] = lo;
+  frame_max[ri] = hi;
+  // Quantiles by selection; a tensor written in channel slices by several operators keeps the
+  // widest of its slices' quantiles.
+  const double tails[2] = {1e-3, 1e-4};
+  for (int k = 0; k < 2; ++k) {
+    const auto n = values.size();
+    const auto i_lo = static_cast<std::size_t>(tails[k] * static_cast<double>(n - 1));
+    const auto i_hi = n - 1 - i_lo;
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i_lo),
+                     values.end());
+    const float qlo = values[i_lo];
+    std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i_hi),
+                     values.end());
+    const float qhi = values[i_hi];
+    frame_q[ri][2 * k] = std::min(frame_q[ri][2 * k], qlo);
+    frame_q[ri][2 * k + 1] = std::max(frame_q[ri][2 * k + 1], qhi);
+  }
 }
 
 void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride) {
@@ -301,6 +340,19 @@ void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride
   }
   if (op.kind == OpKind::kPreluAdd || (op.kind == OpKind::kAdd && (op.alpha != 1.0f || op.relu))) {
     run_decomposed_f32_op(op);
+    return;
+  }
+  if (op.kind == OpKind::kResizeSum) {  // fp32: the fused graph's accumulating resizes
+    const kernels::F32View out = view(op.out);
+    for (std::size_t i = 0; i < op.inputs.size(); ++i) {
+      const kernels::F32View in = view(op.inputs[i]);
+      kernels::ResizeParams p;
+      p.mode = kernels::ResizeMode::kAlignCorners;
+      p.accumulate = i > 0;
+      p.input_scale = op.alphas[i];
+      for_rows(out.h,
+               [&](int b, int e) { kernels::f32_resize_bilinear__scalar(in, out, p, b, e); });
+    }
     return;
   }
   switch (op.kind) {
@@ -369,6 +421,7 @@ void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride
     case OpKind::kPreluAdd:
     case OpKind::kQuantize:
     case OpKind::kDequantize:
+    case OpKind::kResizeSum:
       break;  // int8 operands: run_s8_op
   }
 }
@@ -455,6 +508,26 @@ Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
     impl->weight_bytes += runner.weight_bytes();
     impl->convs.push_back(std::move(runner));
   }
+  impl->s8pw = &kernels::s8_pointwise_kernels(impl->isa);
+  if (impl->mode == nn::GraphMode::kInt8) {
+    for (Op& op : impl->graph.ops) {  // resize taps, once
+      if (op.kind != OpKind::kResize && op.kind != OpKind::kResizeSum) continue;
+      const nn::TensorDesc& o = impl->desc(op.out);
+      const std::vector<nn::TensorRef> ins =
+          op.kind == OpKind::kResize ? std::vector<nn::TensorRef>{op.in} : op.inputs;
+      const kernels::ResizeMode mode =
+          op.kind == OpKind::kResize ? op.s8resize.mode : op.s8rsum.mode;
+      const float factor =
+          op.kind == OpKind::kResize ? op.s8resize.scale_factor : op.s8rsum.scale_factor;
+      op.taps.resize(ins.size() * static_cast<std::size_t>(o.w + o.h));
+      for (std::size_t i = 0; i < ins.size(); ++i) {
+        const nn::TensorDesc& d = impl->desc(ins[i]);
+        kernels::S8ResizeTap* t = op.taps.data() + i * static_cast<std::size_t>(o.w + o.h);
+        kernels::s8_resize_taps(d.w, o.w, mode, factor, t);
+        kernels::s8_resize_taps(d.h, o.h, mode, factor, t + o.w);
+      }
+    }
+  }
   impl->s8convs.reserve(impl->graph.s8convs.size());
   for (auto& layer : impl->graph.s8convs) {
     PANONAV_ASSIGN_OR_RETURN(nn::S8ConvRunner runner,
@@ -484,6 +557,7 @@ Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
     }
     impl->frame_min.assign(impl->ranges.size(), 0.0f);
     impl->frame_max.assign(impl->ranges.size(), 0.0f);
+    impl->frame_q.assign(impl->ranges.size(), std::array<float, 4>{});
     impl->observe.assign(g.ops.size(), false);
     for (std::size_t i = 0; i < g.ops.size(); ++i) {
       const nn::TensorRef o = g.ops[i].out;
@@ -521,6 +595,8 @@ Status Engine::run(const float* rgb, std::size_t row_stride, InferenceOutputs* o
   if (calibrating) {
     std::fill(m.frame_min.begin(), m.frame_min.end(), std::numeric_limits<float>::infinity());
     std::fill(m.frame_max.begin(), m.frame_max.end(), -std::numeric_limits<float>::infinity());
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    std::fill(m.frame_q.begin(), m.frame_q.end(), std::array<float, 4>{kInf, -kInf, kInf, -kInf});
   }
   for (std::size_t i = 0; i < m.graph.ops.size(); ++i) {
     if (m.options.profile) {
@@ -545,6 +621,12 @@ Status Engine::run(const float* rgb, std::size_t row_stride, InferenceOutputs* o
       a.max = std::max(a.max, hi);
       a.mean_min += (lo - a.mean_min) / static_cast<double>(a.frames + 1);
       a.mean_max += (hi - a.mean_max) / static_cast<double>(a.frames + 1);
+      const std::array<float, 4>& q = m.frame_q[r];
+      const double w = 1.0 / static_cast<double>(a.frames + 1);
+      a.p999_lo += (q[0] - a.p999_lo) * w;
+      a.p999_hi += (q[1] - a.p999_hi) * w;
+      a.p9999_lo += (q[2] - a.p9999_lo) * w;
+      a.p9999_hi += (q[3] - a.p9999_hi) * w;
       ++a.frames;
     }
   }

@@ -1029,29 +1029,44 @@ Result<Graph> Builder::build_decomposed() {
     PANONAV_ASSIGN_OR_RETURN(d[static_cast<std::size_t>(3 + u)], q_fourier_block(p + ".2", up));
   }
 
-  // Heads: each mediator upsampled to its own int8 tensor, then a chain of int8 adds
-  // (sum_i = sum_{i-1} + alpha_i * up_i); the last sum is named P.sum.
+  // Heads: the mediators (int8), then one fused resize-and-sum into P.sum, requantised once
+  // (as the fp32 graph accumulates its resizes): sum = up(m_0) + sum_i alpha_i * up(m_i).
   auto head = [&](const std::string& p, std::span<const TensorRef> inputs,
                   Act a) -> Result<TensorRef> {
-    TensorRef sum;
+    Op op;
+    op.kind = OpKind::kResizeSum;
+    op.name = p + ".sum";
     for (std::size_t i = 0; i < inputs.size(); ++i) {
       const std::string n = std::to_string(i);
+      float alpha = 1.0f;
+      if (i > 0) {
+        PANONAV_ASSIGN_OR_RETURN(alpha, w_.read_scalar(p + ".alphas." + n));
+      }
       PANONAV_ASSIGN_OR_RETURN(TensorRef m,
                                q_wconv(p + ".ScaleMediator." + n, inputs[i], cfg_.head_width, a));
-      PANONAV_ASSIGN_OR_RETURN(TensorRef up,
-                               act(p + ".ScaleMediator." + n + ".up", H, W, cfg_.head_width));
-      PANONAV_RETURN_IF_ERROR(q_resize(p + ".ScaleMediator." + n + ".up", m, up,
-                                       kernels::ResizeMode::kAlignCorners, 0.0f));
-      if (i == 0) {
-        sum = up;
-        continue;
-      }
-      PANONAV_ASSIGN_OR_RETURN(float alpha, w_.read_scalar(p + ".alphas." + n));
-      const std::string sname = i + 1 == inputs.size() ? p + ".sum" : p + ".sum" + n;
-      PANONAV_ASSIGN_OR_RETURN(TensorRef next, act(sname, H, W, cfg_.head_width));
-      PANONAV_RETURN_IF_ERROR(add(sname, sum, up, alpha, false, next));
-      sum = next;
+      op.inputs.push_back(m);
+      op.alphas.push_back(alpha);
     }
+    PANONAV_ASSIGN_OR_RETURN(TensorRef sum, act(p + ".sum", H, W, cfg_.head_width));
+    op.out = sum;
+    op.s8rsum.mode = kernels::ResizeMode::kAlignCorners;
+    if (int8() && w_.has_weights()) {
+      std::vector<float> scales;
+      std::vector<std::int32_t> zps;
+      for (TensorRef m : op.inputs) {
+        scales.push_back(td(m).scale);
+        zps.push_back(td(m).zero_point);
+      }
+      const Status st = kernels::s8_resize_sum_params(
+          kernels::ResizeMode::kAlignCorners, 0.0f, static_cast<int>(op.inputs.size()),
+          scales.data(), zps.data(), op.alphas.data(), td(sum).scale, td(sum).zero_point,
+          &op.s8rsum);
+      if (!st.is_ok()) {
+        return invalid_argument(src() + ": resize sum into tensor '" + p +
+                                ".sum': " + st.message());
+      }
+    }
+    g_.ops.push_back(std::move(op));
     return sum;
   };
   const std::array<TensorRef, 5> sem_in = {d[1], d[2], d[3], d[4], d[5]};

@@ -29,6 +29,8 @@ const char* op_kind_name(OpKind k) {
       return "quantize";
     case OpKind::kDequantize:
       return "dequantize";
+    case OpKind::kResizeSum:
+      return "resize_sum";
   }
   return "?";
 }

@@ -54,6 +54,7 @@ enum class OpKind : std::uint8_t {
   kPreluAdd,    // out = PReLU(in) + in2 (FastFC's out_glo in the int8 graph)
   kQuantize,    // fp32 -> int8, at the end of a float island
   kDequantize,  // int8 -> fp32
+  kResizeSum,   // out = sum_i alphas[i] * resize(inputs[i]) (the heads, decomposed graphs)
 };
 const char* op_kind_name(OpKind k);
 
@@ -113,6 +114,11 @@ struct Op {
   kernels::S8ResizeParams s8resize;
   kernels::S8PreluAddParams s8prelu;  // a_neg_multiplier resolved to s8_neg by the engine
   std::vector<std::int32_t> s8_neg;
+  std::vector<TensorRef> inputs;  // kResizeSum
+  std::vector<float> alphas;      // kResizeSum
+  kernels::S8ResizeSumParams s8rsum;
+  // int8 kResize / kResizeSum: per input, out.w x-taps then out.h y-taps (engine, at start-up).
+  std::vector<kernels::S8ResizeTap> taps;
 };
 
 struct Graph {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "kernels/pointwise.hpp"
@@ -198,6 +199,111 @@ TEST(S8PreluAdd, RefusesNonFiniteSlopes) {
   S8PreluAddParams p;
   EXPECT_FALSE(
       s8_prelu_add_params(0.1f, 0, slopes.data(), 2, 0.1f, 0, 0.1f, 0, neg.data(), &p).is_ok());
+}
+
+// A resize sum against real arithmetic on the fp32 resizes of the dequantised inputs.
+TEST(S8ResizeSum, WithinOneStepOfFp32) {
+  std::mt19937 rng(6);
+  const int c = 16;
+  S8Tensor a(4, 8, c), b(8, 16, c);
+  fill(a, rng);
+  fill(b, rng);
+  const float scales[2] = {0.05f, 0.02f};
+  const std::int32_t zps[2] = {3, -9};
+  const float alphas[2] = {1.0f, -0.7f};
+  S8ResizeSumParams p;
+  ASSERT_TRUE(
+      s8_resize_sum_params(ResizeMode::kAlignCorners, 0.0f, 2, scales, zps, alphas, 0.04f, 2, &p)
+          .is_ok());
+  S8Tensor out(16, 32, c);
+  const S8View ins[2] = {a.view, b.view};
+  s8_resize_sum__scalar(ins, out.view, p, 0, 16);
+  F32Tensor fa = dequantized(a, scales[0], zps[0]), fb = dequantized(b, scales[1], zps[1]);
+  F32Tensor f(16, 32, c);
+  ResizeParams rp;
+  rp.mode = ResizeMode::kAlignCorners;
+  f32_resize_bilinear__scalar(fa.view, f.view, rp, 0, 16);
+  rp.accumulate = true;
+  rp.input_scale = alphas[1];
+  f32_resize_bilinear__scalar(fb.view, f.view, rp, 0, 16);
+  std::size_t exact = 0;
+  for (std::size_t i = 0; i < out.data.size(); ++i) {
+    const int want = clamp8(round_away(static_cast<double>(f.data[i]) / 0.04) + 2);
+    ASSERT_LE(std::abs(out.data[i] - want), 1) << i;
+    exact += out.data[i] == want;
+  }
+  EXPECT_GE(static_cast<double>(exact) / static_cast<double>(out.data.size()), 0.95);
+}
+
+// Every fast variant this CPU runs gives the references' bits, for channel counts that do and
+// do not fill its vectors.
+TEST(S8PointwiseVariants, SameBitsAsReferences) {
+  std::mt19937 rng(7);
+  for (const S8PointwiseKernels& k : s8_pointwise_variants()) {
+    for (int c : {1, 5, 16, 37, 64}) {
+      SCOPED_TRACE(std::string(k.isa) + ", " + std::to_string(c) + " channels");
+      // resize (2x half-pixel)
+      S8Tensor in(5, 7, c);
+      fill(in, rng);
+      S8ResizeParams rp;
+      ASSERT_TRUE(s8_resize_params(ResizeMode::kHalfPixel, 2.0f, 0.03f, 4, 0.02f, -6, &rp).is_ok());
+      S8Tensor r1(10, 14, c), r2(10, 14, c);
+      s8_resize_bilinear__scalar(in.view, r1.view, rp, 0, 10);
+      std::vector<S8ResizeTap> xt(14), yt(10);
+      s8_resize_taps(7, 14, rp.mode, rp.scale_factor, xt.data());
+      s8_resize_taps(5, 10, rp.mode, rp.scale_factor, yt.data());
+      k.resize(in.view, r2.view, rp, xt.data(), yt.data(), 0, 10);
+      EXPECT_EQ(r1.data, r2.data);
+      // resize sum (align corners, two inputs)
+      S8Tensor in2(3, 4, c);
+      fill(in2, rng);
+      const float sc[2] = {0.03f, 0.07f};
+      const std::int32_t zp[2] = {4, -20};
+      const float al[2] = {1.0f, 0.4f};
+      S8ResizeSumParams sp;
+      ASSERT_TRUE(
+          s8_resize_sum_params(ResizeMode::kAlignCorners, 0.0f, 2, sc, zp, al, 0.05f, 1, &sp)
+              .is_ok());
+      const S8View ins[2] = {in.view, in2.view};
+      S8Tensor s1(10, 14, c), s2(10, 14, c);
+      s8_resize_sum__scalar(ins, s1.view, sp, 0, 10);
+      std::vector<S8ResizeTap> xa(14), ya(10), xb(14), yb(10);
+      s8_resize_taps(7, 14, sp.mode, 0.0f, xa.data());
+      s8_resize_taps(5, 10, sp.mode, 0.0f, ya.data());
+      s8_resize_taps(4, 14, sp.mode, 0.0f, xb.data());
+      s8_resize_taps(3, 10, sp.mode, 0.0f, yb.data());
+      const S8ResizeTap* xs[2] = {xa.data(), xb.data()};
+      const S8ResizeTap* ys[2] = {ya.data(), yb.data()};
+      k.resize_sum(ins, s2.view, sp, xs, ys, 0, 10);
+      EXPECT_EQ(s1.data, s2.data);
+      // add and PReLU add
+      S8Tensor a(6, 5, c), b(6, 5, c), o1(6, 5, c), o2(6, 5, c);
+      fill(a, rng);
+      fill(b, rng);
+      S8AddParams ap;
+      ap.a_zero_point = 7;
+      ap.b_zero_point = -3;
+      ap.a_multiplier = 1234567890;
+      ap.b_multiplier = -987654321;
+      ap.rshift = 33;
+      ap.out_zero_point = -10;
+      ap.qmin = -10;  // fused ReLU
+      s8_add__scalar(a.view, b.view, o1.view, ap, 0, 6);
+      k.add(a.view, b.view, o2.view, ap, 0, 6);
+      EXPECT_EQ(o1.data, o2.data);
+      std::vector<float> slopes(static_cast<std::size_t>(c));
+      for (int i = 0; i < c; ++i) slopes[static_cast<std::size_t>(i)] = 0.1f * (i % 7) - 0.2f;
+      std::vector<std::int32_t> neg(static_cast<std::size_t>(c));
+      S8PreluAddParams pp;
+      ASSERT_TRUE(
+          s8_prelu_add_params(0.04f, -5, slopes.data(), c, 0.03f, 9, 0.05f, 3, neg.data(), &pp)
+              .is_ok());
+      s8_prelu_add__scalar(a.view, b.view, o1.view, pp, 0, 6);
+      k.prelu_add(a.view, b.view, o2.view, pp, 0, 6);
+      EXPECT_EQ(o1.data, o2.data);
+    }
+  }
+  EXPECT_GE(s8_pointwise_variants().size(), 1u);
 }
 
 }  // namespace

@@ -5,15 +5,9 @@
 #include "kernels/s8_requant.hpp"
 
 namespace panonav::kernels {
-namespace {
-
-struct Tap {
-  int i0, i1;
-  std::int32_t w0, w1;  // Q11, w0 + w1 = 2048
-};
 
 // The source coordinate and fraction exactly as f32_resize_bilinear__scalar computes them.
-Tap source_tap(int dst, int in_size, int out_size, ResizeMode mode, float scale_factor) {
+S8ResizeTap s8_resize_tap(int dst, int in_size, int out_size, ResizeMode mode, float scale_factor) {
   float src;
   if (mode == ResizeMode::kAlignCorners) {
     const float scale =
@@ -24,7 +18,7 @@ Tap source_tap(int dst, int in_size, int out_size, ResizeMode mode, float scale_
     src = scale * (static_cast<float>(dst) + 0.5f) - 0.5f;
     if (src < 0.0f) src = 0.0f;
   }
-  Tap t;
+  S8ResizeTap t;
   t.i0 = static_cast<int>(src);
   if (t.i0 > in_size - 1) t.i0 = in_size - 1;
   t.i1 = t.i0 + (t.i0 < in_size - 1 ? 1 : 0);
@@ -34,8 +28,6 @@ Tap source_tap(int dst, int in_size, int out_size, ResizeMode mode, float scale_
   t.w0 = (1 << kS8ResizeWeightBits) - t.w1;
   return t;
 }
-
-}  // namespace
 
 Status s8_resize_params(ResizeMode mode, float scale_factor, float in_scale,
                         std::int32_t in_zero_point, float out_scale, std::int32_t out_zero_point,
@@ -55,9 +47,9 @@ Status s8_resize_params(ResizeMode mode, float scale_factor, float in_scale,
 void s8_resize_bilinear__scalar(const S8View& in, const S8View& out, const S8ResizeParams& p,
                                 int row_begin, int row_end) {
   for (int y = row_begin; y < row_end; ++y) {
-    const Tap ty = source_tap(y, in.h, out.h, p.mode, p.scale_factor);
+    const S8ResizeTap ty = s8_resize_tap(y, in.h, out.h, p.mode, p.scale_factor);
     for (int x = 0; x < out.w; ++x) {
-      const Tap tx = source_tap(x, in.w, out.w, p.mode, p.scale_factor);
+      const S8ResizeTap tx = s8_resize_tap(x, in.w, out.w, p.mode, p.scale_factor);
       const std::int8_t* v00 = in.at(ty.i0, tx.i0);
       const std::int8_t* v01 = in.at(ty.i0, tx.i1);
       const std::int8_t* v10 = in.at(ty.i1, tx.i0);

@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: Apache-2.0
+// The portable build of the tapped int8 pointwise loops, the tap tables and the choice of
+// variant by ISA.
+#include <span>
+
+#include "kernels/s8_pointwise.hpp"
+#include "kernels/s8_pointwise_body.hpp"
+
+namespace panonav::kernels {
+
+#if defined(__x86_64__)
+void s8_resize__avx2(const S8View&, const S8View&, const S8ResizeParams&, const S8ResizeTap*,
+                     const S8ResizeTap*, int, int);
+void s8_resize_sum__avx2(const S8View*, const S8View&, const S8ResizeSumParams&,
+                         const S8ResizeTap* const*, const S8ResizeTap* const*, int, int);
+void s8_add__avx2(const S8View&, const S8View&, const S8View&, const S8AddParams&, int, int);
+void s8_prelu_add__avx2(const S8View&, const S8View&, const S8View&, const S8PreluAddParams&, int,
+                        int);
+void s8_resize__avx512(const S8View&, const S8View&, const S8ResizeParams&, const S8ResizeTap*,
+                       const S8ResizeTap*, int, int);
+void s8_resize_sum__avx512(const S8View*, const S8View&, const S8ResizeSumParams&,
+                           const S8ResizeTap* const*, const S8ResizeTap* const*, int, int);
+void s8_add__avx512(const S8View&, const S8View&, const S8View&, const S8AddParams&, int, int);
+void s8_prelu_add__avx512(const S8View&, const S8View&, const S8View&, const S8PreluAddParams&, int,
+                          int);
+#endif
+
+namespace {
+
+void resize_portable(const S8View& in, const S8View& out, const S8ResizeParams& p,
+                     const S8ResizeTap* xt, const S8ResizeTap* yt, int rb, int re) {
+  body_resize_rows(in, out, p, xt, yt, rb, re);
+}
+void resize_sum_portable(const S8View* in, const S8View& out, const S8ResizeSumParams& p,
+                         const S8ResizeTap* const* xt, const S8ResizeTap* const* yt, int rb,
+                         int re) {
+  body_resize_sum_rows(in, out, p, xt, yt, rb, re);
+}
+void add_portable(const S8View& a, const S8View& b, const S8View& out, const S8AddParams& p, int rb,
+                  int re) {
+  body_add_rows(a, b, out, p, rb, re);
+}
+void prelu_add_portable(const S8View& a, const S8View& b, const S8View& out,
+                        const S8PreluAddParams& p, int rb, int re) {
+  body_prelu_add_rows(a, b, out, p, rb, re);
+}
+
+const S8PointwiseKernels kVariants[] = {
+    {"scalar", resize_portable, resize_sum_portable, add_portable, prelu_add_portable},
+#if defined(__x86_64__)
+    {"avx2", s8_resize__avx2, s8_resize_sum__avx2, s8_add__avx2, s8_prelu_add__avx2},
+    {"avx512", s8_resize__avx512, s8_resize_sum__avx512, s8_add__avx512, s8_prelu_add__avx512},
+#endif
+};
+
+}  // namespace
+
+const S8PointwiseKernels& s8_pointwise_kernels(Isa isa) {
+#if defined(__x86_64__)
+  // The AVX-512 build also uses BW, VL and DQ, which every AVX-512 server core since Skylake
+  // has; without them the AVX2 build is used.
+  static const bool full512 = __builtin_cpu_supports("avx512bw") &&
+                              __builtin_cpu_supports("avx512vl") &&
+                              __builtin_cpu_supports("avx512dq");
+  if (isa == Isa::kAvx512 && full512) return kVariants[2];
+  if (isa == Isa::kAvx512) return kVariants[1];
+  if (isa == Isa::kAvx2) return kVariants[1];
+#endif
+  (void)isa;
+  return kVariants[0];
+}
+
+std::span<const S8PointwiseKernels> s8_pointwise_variants() {
+#if defined(__x86_64__)
+  // Only those this CPU can run.
+  std::size_t n = 1;
+  if (__builtin_cpu_supports("avx2")) n = 2;
+  if (n == 2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq")) {
+    n = 3;
+  }
+  return std::span<const S8PointwiseKernels>(kVariants, n);
+#else
+  return kVariants;
+#endif
+}
+
+void s8_resize_taps(int in_size, int out_size, ResizeMode mode, float scale_factor,
+                    S8ResizeTap* taps) {
+  for (int d = 0; d < out_size; ++d)
+    taps[d] = s8_resize_tap(d, in_size, out_size, mode, scale_factor);
+}
+
+}  // namespace panonav::kernels

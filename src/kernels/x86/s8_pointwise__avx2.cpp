@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: Apache-2.0
+// The int8 pointwise loops of s8_pointwise_body.hpp compiled for AVX2 (integer only: the taps
+// come precomputed, so no float is computed here and the bits equal the references').
+#include "kernels/s8_pointwise_body.hpp"
+
+namespace panonav::kernels {
+
+void s8_resize__avx2(const S8View& in, const S8View& out, const S8ResizeParams& p,
+                     const S8ResizeTap* xt, const S8ResizeTap* yt, int rb, int re) {
+  body_resize_rows(in, out, p, xt, yt, rb, re);
+}
+void s8_resize_sum__avx2(const S8View* in, const S8View& out, const S8ResizeSumParams& p,
+                         const S8ResizeTap* const* xt, const S8ResizeTap* const* yt, int rb,
+                         int re) {
+  body_resize_sum_rows(in, out, p, xt, yt, rb, re);
+}
+void s8_add__avx2(const S8View& a, const S8View& b, const S8View& out, const S8AddParams& p, int rb,
+                  int re) {
+  body_add_rows(a, b, out, p, rb, re);
+}
+void s8_prelu_add__avx2(const S8View& a, const S8View& b, const S8View& out,
+                        const S8PreluAddParams& p, int rb, int re) {
+  body_prelu_add_rows(a, b, out, p, rb, re);
+}
+
+}  // namespace panonav::kernels
