@@ -26,6 +26,26 @@ inline void body_channels(int c, F&& f) {
   for (int k = k0; k < c; ++k) f(k);
 }
 
+// s8_quantize(x, scale, zero_point) exactly (same float division, ties away from zero, NaN to
+// the zero point, saturation), without a libm call so that it inlines and vectorises: beyond
+// |x / scale| = 1024 every result saturates, so the quotient is clamped there first, where
+// truncation to int and the fraction x - trunc(x) are exact.
+inline std::int8_t body_quantize(float x, float scale, std::int32_t zero_point) {
+  float d = x / scale;
+  const bool nan = !(d == d);
+  d = nan ? 0.0f : d;
+  d = d < -1024.0f ? -1024.0f : d;
+  d = d > 1024.0f ? 1024.0f : d;
+  std::int32_t i = static_cast<std::int32_t>(d);
+  const float frac = d - static_cast<float>(i);
+  i += frac >= 0.5f ? 1 : 0;
+  i -= frac <= -0.5f ? 1 : 0;
+  std::int32_t q = i + zero_point;
+  q = q < -128 ? -128 : q;
+  q = q > 127 ? 127 : q;
+  return static_cast<std::int8_t>(nan ? zero_point : q);
+}
+
 inline std::int64_t body_round(std::int64_t p, int n) {
   return (p + (std::int64_t{1} << (n - 1)) - (p < 0 ? 1 : 0)) >> n;
 }

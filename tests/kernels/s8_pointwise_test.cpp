@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -94,6 +95,46 @@ TEST(S8Normalize, QuantisesTheFp32Normalisation) {
   f32_normalize_rgb__scalar(rgb.data(), w * 3 + 2, mean, stdv, f.view, 0, h);
   for (std::size_t i = 0; i < out.data.size(); ++i) {
     ASSERT_EQ(out.data[i], s8_quantize(f.data[i], 0.019f, -5));
+  }
+}
+
+// The quantise kernel's inlined rounding equals s8_quantize everywhere: ties, the saturation
+// edges, huge values, infinities and NaN, and a sweep of random values.
+TEST(S8QuantizeDequantize, KernelEqualsS8Quantize) {
+  std::vector<float> xs = {0.0f,
+                           -0.0f,
+                           0.5f,
+                           -0.5f,
+                           1.5f,
+                           -1.5f,
+                           2.5f,
+                           -2.5f,
+                           127.5f,
+                           -128.5f,
+                           0.49999997f,
+                           -0.49999997f,
+                           1e30f,
+                           -1e30f,
+                           1023.5f,
+                           -1024.5f,
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           std::numeric_limits<float>::quiet_NaN()};
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> d(-400.0f, 400.0f);
+  for (int i = 0; i < 20000; ++i) xs.push_back(d(rng));
+  for (int i = -600; i <= 600; ++i) xs.push_back(0.5f * static_cast<float>(i));  // every tie
+  for (const float scale : {1.0f, 0.037f, 3.5f}) {
+    for (const int z : {-128, -3, 0, 77, 127}) {
+      F32Tensor f(1, static_cast<int>(xs.size()), 1);
+      f.data = xs;
+      f.view.data = f.data.data();
+      S8Tensor q(1, static_cast<int>(xs.size()), 1);
+      s8_quantize_f32__scalar(f.view, scale, z, q.view, 0, 1);
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        ASSERT_EQ(q.data[i], s8_quantize(xs[i], scale, z)) << xs[i] << " " << scale << " " << z;
+      }
+    }
   }
 }
 

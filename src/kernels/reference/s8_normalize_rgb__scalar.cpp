@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "kernels/s8_pointwise.hpp"
+#include "kernels/s8_pointwise_body.hpp"
 #include "kernels/s8_requant.hpp"
 
 namespace panonav::kernels {
@@ -12,7 +13,7 @@ void s8_normalize_rgb__scalar(const float* rgb, std::size_t rgb_row_stride, cons
     for (int x = 0; x < out.w; ++x) {
       std::int8_t* o = out.at(y, x);
       for (int c = 0; c < 3; ++c) {
-        o[c] = s8_quantize((row[3 * x + c] - mean[c]) / std[c], scale, zero_point);
+        o[c] = body_quantize((row[3 * x + c] - mean[c]) / std[c], scale, zero_point);
       }
     }
   }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "kernels/s8_pointwise.hpp"
+#include "kernels/s8_pointwise_body.hpp"
 #include "kernels/s8_requant.hpp"
 
 namespace panonav::kernels {
@@ -10,7 +11,7 @@ void s8_quantize_f32__scalar(const F32View& in, float scale, std::int32_t zero_p
     for (int x = 0; x < out.w; ++x) {
       const float* i = in.at(y, x);
       std::int8_t* o = out.at(y, x);
-      for (int c = 0; c < out.c; ++c) o[c] = s8_quantize(i[c], scale, zero_point);
+      for (int c = 0; c < out.c; ++c) o[c] = body_quantize(i[c], scale, zero_point);
     }
   }
 }
