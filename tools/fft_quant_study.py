@@ -80,7 +80,7 @@ def main():
     print("%-30s %8s %3s %5s %5s " % ("block", "HxW", "m", "bands", "r/a")
           + " ".join("%17s" % k for k in kinds) + "   fwd32  fwd16")
     for b in res:
-        cells = " ".join("%5.1f|%5.1f|%5.1f" % b["sqnr"][k] for k in kinds)
+        cells = " ".join("%5.1f|%5.1f|%5.1f" % b["sqnr"][k][:3] for k in kinds)
         print("%-30s %8s %3d %5d %5.3f %s  %6.1f %6.1f"
               % (b["name"].replace(".block.0.conv_gg", ""), "%dx%d" % (b["h"], b["w"]), b["m"],
                  b["bands"], b["rms_r"] / b["rms_a"], cells, b["forward_sqnr"]["int32"],

@@ -50,7 +50,7 @@ def capture_inputs(model, rgb):
             out[name] = res[0].detach().permute(1, 2, 0).contiguous().numpy()
         hooks.append(s.AF1.register_forward_hook(hook))
     with torch.no_grad():
-        model(torch.from_numpy(rgb).permute(2, 0, 1)[None].float() / 255.0)
+        model(torch.from_numpy(rgb.copy()).permute(2, 0, 1)[None].float() / 255.0)
     for h in hooks:
         h.remove()
     return out
@@ -146,7 +146,10 @@ def evaluate(model, frames_cal, frames_eval, kinds=BAND_KINDS, log=None, headroo
     params = {}
     for name, s in mods.items():
         params[name] = {k: _params_for(s, cals[name], k, headroom, dc_headroom) for k in kinds}
-    stats = {n: {p: (Stat(), Stat(), Stat()) for p in ("island",) + tuple(kinds)} for n in mods}
+    # Per path: r vs fp32, t vs fp32, t's error against the power of r, r vs the island's r
+    # (the error the integer arithmetic adds to the input quantisation's).
+    stats = {n: {p: (Stat(), Stat(), Stat(), Stat()) for p in ("island",) + tuple(kinds)}
+             for n in mods}
     # The forward transform's own arithmetic: int32 (the engine's) and the int16 alternative
     # against the float64 DFT of the same int8 input.
     fwd = {n: {"int32": Stat(), "int16": Stat()} for n in mods}
@@ -176,6 +179,7 @@ def evaluate(model, frames_cal, frames_eval, kinds=BAND_KINDS, log=None, headroo
                 _, _, r_int, out = qfft.spectral_block(a_q, p)
                 st = stats[name][k]
                 st[0].add(r_ref, r_int.astype(np.float64) * p.s_g)
+                st[3].add(r_isl, r_int.astype(np.float64) * p.s_g)
                 t_int = qsim.dequantize(out, p.s_out, p.z_out)
                 st[1].add(t_ref, t_int)
                 st[2].sig += float(np.sum(r_ref.astype(np.float64) ** 2))
@@ -188,7 +192,7 @@ def evaluate(model, frames_cal, frames_eval, kinds=BAND_KINDS, log=None, headroo
         result.append({"name": name, "h": h, "w": w, "m": m,
                        "frac_bits": qfft.frac_bits(h, w),
                        "bands": qfft.num_bands(params[name][kinds[0]][2].bmap),
-                       "sqnr": {p: (v[0].db(), v[1].db(), v[2].db())
+                       "sqnr": {p: (v[0].db(), v[1].db(), v[2].db(), v[3].db())
                                 for p, v in stats[name].items()},
                        "forward_sqnr": {k: v.db() for k, v in fwd[name].items()},
                        "rms_r": float(np.sqrt(cals[name].r_sq / cals[name].n)),
