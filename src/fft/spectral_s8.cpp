@@ -2,6 +2,8 @@
 #include "fft/spectral_s8.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 
 #include "fft/fixed_rfft2.hpp"
 
@@ -12,6 +14,11 @@ using detail::fixed_round_shift;
 void spectral_s8_mid_conv(const SpectralS8Params& p, const std::int32_t* spec,
                           std::size_t spec_pixel_stride, std::int32_t* g,
                           std::size_t g_pixel_stride, int row_begin, int row_end) {
+  if (p.cin < 1 || p.cin > kSpectralMaxChannels) {
+    std::fprintf(stderr, "panonav spectral_s8: %d input channels, 1..%d supported\n", p.cin,
+                 kSpectralMaxChannels);
+    std::abort();
+  }
   std::int8_t q[kSpectralMaxChannels];
   constexpr std::int64_t kLimit = FixedRfft2Plan::kInverseLimit;
   const int cols = 2 * p.bins;
