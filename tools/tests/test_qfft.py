@@ -50,6 +50,19 @@ class TestTransform(unittest.TestCase):
             back = r / 2.0 ** (qfft.frac_bits(h, w) - 3)
             np.testing.assert_array_equal(np.round(back), q.astype(np.float64) + 20)
 
+    def test_int16_alternative_stays_in_int16_and_loses_the_small_terms(self):
+        h, w = 32, 64
+        q = np.full((h, w, 1), 127, dtype=np.int8)
+        spec = qfft.forward_int16(q, -128)  # asserts |values| < 2^15 itself
+        self.assertEqual(int(spec[0, 0, 0]), 255 << 6)  # DC / (H W) * 2^6
+        rng = np.random.default_rng(6)
+        q = np.clip(rng.normal(40, 30, (h, w, 2)), -128, 127).astype(np.int8)
+        ref = np.fft.rfft2(q.astype(np.float64), axes=(0, 1))
+        ref = np.concatenate([ref.real, ref.imag], axis=1)
+        e16 = qfft.forward_int16(q, 0) * (h * w / 64.0) - ref
+        e32 = qfft.forward(q, 0) / 2.0 ** qfft.frac_bits(h, w) - ref
+        self.assertGreater(np.abs(e16).mean(), 1000 * np.abs(e32).mean())
+
     def test_twiddles(self):
         self.assertEqual(qfft.twiddle(0, 8), (1 << 30, 0))
         self.assertEqual(qfft.twiddle(2, 8), (0, -(1 << 30)))
