@@ -94,7 +94,9 @@ const Violation kViolations[] = {
     {"version", "2", StatusCode::kUnsupported, "'version'"},
     {"version", "1.0", kInvalid, "'version'"},
     {"version", "\"1\"", kInvalid, "'version'"},
-    {"precision", "\"int8\"", StatusCode::kUnsupported, "'precision'"},
+    {"precision", "\"int16\"", StatusCode::kUnsupported, "'precision'"},
+    // int8 is a precision, but needs its quantisation document (tests/nn/int8_engine_test.cpp).
+    {"precision", "\"int8\"", kInvalid, "'quantisation'"},
     {"precision", "null", kInvalid, "'precision'"},
     {"backbone", "\"resnet101\"", kInvalid, "'backbone'"},
     {"backbone", "\"ResNet50\"", kInvalid, "'backbone'"},
