@@ -5,7 +5,7 @@
 // int8 loader's refusals, each naming the tensor or key at fault.
 //
 // tests/fixtures/int8/demo-lite-int8.safetensors was made from models/demo-lite.safetensors by
-//   build/panonav calibrate models/demo-lite.safetensors /work/train/lo --limit 200 --out R.json
+//   build/panonav calibrate models/demo-lite.safetensors /work/train/lo --limit 600 --out R.json
 //   /usr/bin/python3 tools/quantize.py models/demo-lite.safetensors --ranges R.json --range mean
 //       --out tests/fixtures/int8/demo-lite-int8.safetensors
 // (training-set scenes, seeds disjoint from data/scenes and the held-out set).
@@ -91,7 +91,7 @@ TEST(Int8Engine, LoadsAndReportsPrecision) {
 
 // Tolerances measured on the 8 sample scenes with margin: the int8 model's labels agree with
 // fp32's on >= 98.5 % of pixels (measured 99.4 %) and its depth is within 6 % mean relative
-// difference (measured 3.6 %).
+// difference (measured 2.9 %).
 TEST(Int8Engine, CloseToFp32OnSampleScenes) {
   auto m32 = Model::load(kFp32);
   auto m8 = Model::load(kInt8);
