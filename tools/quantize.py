@@ -103,7 +103,7 @@ def widen(acts, name, need):
     acts[name][0] = np.float32(acts[name][0])
 
 
-def quantize(tensors, meta, ranges, mode="minmax"):
+def quantize(tensors, meta, ranges, mode="minmax", depth_head="int8"):
     """Returns (int8 tensors, metadata) from fp32 tensors and a calibration document."""
     acts = activation_table(ranges, mode)
     convs = ranges["convs"]
@@ -160,7 +160,7 @@ def quantize(tensors, meta, ranges, mode="minmax"):
                          % cfg.get("precision"))
     cfg["precision"] = "int8"
     cfg["quantisation"] = {
-        "scheme": "panonav.int8", "version": 1, "spectral": "float",
+        "scheme": "panonav.int8", "version": 1, "spectral": "float", "depth_head": depth_head,
         "activations": {name: {"scale": float(v[0]), "zero_point": int(v[1])}
                         for name, v in acts.items()},
     }
@@ -194,6 +194,8 @@ def main(argv=None):
     ap.add_argument("--panonav", default=os.path.join(
         os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "panonav"))
     ap.add_argument("--ranges", help="use this `panonav calibrate` output instead of running it")
+    ap.add_argument("--depth-head", choices=("int8", "float"), default="float",
+                    help="float: the depth head's full-resolution sum and output conv in fp32")
     ap.add_argument("--qat-steps", type=int, default=0)
     args = ap.parse_args(argv)
     if args.qat_steps:
@@ -206,7 +208,7 @@ def main(argv=None):
     else:
         ap.error("give --calib DIR (or --ranges FILE)")
     tensors, meta = safetensors_io.load(args.model)
-    out, new_meta = quantize(tensors, meta, ranges, args.range)
+    out, new_meta = quantize(tensors, meta, ranges, args.range, args.depth_head)
     safetensors_io.save(args.out, out, new_meta)
     print("wrote %s: %d tensors, %d activations (%s ranges over %s frames)"
           % (args.out, len(out), len(ranges["activations"]), args.range,

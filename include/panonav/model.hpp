@@ -27,6 +27,9 @@ struct ActivationQuant {
 };
 struct QuantisationConfig {
   std::string spectral = "float";  // "float" (float island) or "int"
+  // "int8", or "float": the depth head's full-resolution sum and output convolution in fp32
+  // (its mediators stay int8; the output conv's int8-stored weights are dequantised).
+  std::string depth_head = "int8";
   std::vector<ActivationQuant> activations;  // in document order, names unique
   const ActivationQuant* find(std::string_view name) const {
     for (const ActivationQuant& a : activations) {
@@ -42,17 +45,17 @@ struct FredsnetConfig {
   Backbone backbone = Backbone::kResNet50;
   int stem_width = 64;
   std::array<int, 4> stage_planes = {64, 128, 256, 512};
-  int latent = 1024;                     // width of z
+  int latent = 1024;                           // width of z
   std::array<int, 2> decoder_tail = {64, 16};  // widths of d5, d6
-  int head_width = 128;                  // ScaleMediator output width in both heads
+  int head_width = 128;                        // ScaleMediator output width in both heads
   int num_classes = 14;
   int input_h = 256;
   int input_w = 512;
   std::array<float, 3> mean = {0.485f, 0.456f, 0.406f};
   std::array<float, 3> std = {0.229f, 0.224f, 0.225f};
   std::vector<std::string> class_names;  // num_classes entries
-  std::string precision = "fp32";  // "fp32" or "int8"
-  QuantisationConfig quantisation;  // int8 only
+  std::string precision = "fp32";        // "fp32" or "int8"
+  QuantisationConfig quantisation;       // int8 only
 
   bool is_int8() const { return precision == "int8"; }
 

@@ -134,7 +134,8 @@ class ConfigReader {
 Result<QuantisationConfig> parse_quantisation(const json::Value& q) {
   if (!q.is_object()) return ConfigReader::bad("quantisation", "an object", q);
   for (const json::Member& m : q.members()) {
-    if (m.key != "scheme" && m.key != "version" && m.key != "spectral" && m.key != "activations") {
+    if (m.key != "scheme" && m.key != "version" && m.key != "spectral" && m.key != "activations" &&
+        m.key != "depth_head") {
       return invalid_argument("config key 'quantisation': unknown key '" + m.key + "'");
     }
   }
@@ -158,6 +159,12 @@ Result<QuantisationConfig> parse_quantisation(const json::Value& q) {
     return ConfigReader::bad("quantisation.spectral", "\"float\" or \"int\"", spectral);
   }
   out.spectral = spectral.text();
+  if (const json::Value* dh = q.find("depth_head")) {  // optional, default "int8"
+    if (!dh->is_string() || (dh->text() != "int8" && dh->text() != "float")) {
+      return ConfigReader::bad("quantisation.depth_head", "\"int8\" or \"float\"", *dh);
+    }
+    out.depth_head = dh->text();
+  }
   const json::Value& acts = *q.find("activations");
   if (!acts.is_object()) return ConfigReader::bad("quantisation.activations", "an object", acts);
   for (const json::Member& m : acts.members()) {

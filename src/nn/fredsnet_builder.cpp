@@ -132,6 +132,8 @@ class Builder {
   Result<TensorRef> q_fourier_block(const std::string& p, TensorRef in);
   Result<TensorRef> q_resnet_block(const std::string& p, TensorRef in, int planes, int stride);
   Status check_activation_names() const;
+  Result<TensorRef> float_depth_head(std::span<const TensorRef> inputs);
+  std::vector<std::string> float_keys_;  // file entries of tensors kept fp32 (depth head)
 
   const FredsnetConfig& cfg_;
   WeightReader w_;
@@ -163,6 +165,7 @@ Status Builder::check_activation_names() const {
   for (const ActivationQuant& a : cfg_.quantisation.activations) {
     bool found = false;
     for (const TensorDesc& d : g_.tensors) found = found || (d.quantised && d.name == a.name);
+    for (const std::string& k : float_keys_) found = found || k == a.name;
     if (!found) {
       return invalid_argument(src() + ": quantisation.activations names '" + a.name +
                               "', which is not an int8 tensor of this graph");
@@ -972,6 +975,62 @@ Result<Graph> Builder::build() {
   return std::move(g_);
 }
 
+// The depth head with "depth_head": "float": int8 mediators, each dequantised at its own low
+// resolution, then the resize-sum and outDepthConv in fp32. outDepthConv's int8-stored weights
+// are used as real values (qweight * wscale; bias_q at the scale s_sum * wscale, s_sum from
+// the file's DepthEstimator.sum entry), so the file layout does not change; only the sum and
+// the depth stay fp32.
+Result<TensorRef> Builder::float_depth_head(std::span<const TensorRef> inputs) {
+  const std::string p = "DepthEstimator";
+  const int H = cfg_.input_h, W = cfg_.input_w;
+  Op op;
+  op.kind = OpKind::kResizeSum;
+  op.name = p + ".sum";
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const std::string n = std::to_string(i);
+    float alpha = 1.0f;
+    if (i > 0) {
+      PANONAV_ASSIGN_OR_RETURN(alpha, w_.read_scalar(p + ".alphas." + n));
+    }
+    PANONAV_ASSIGN_OR_RETURN(
+        TensorRef m, q_wconv(p + ".ScaleMediator." + n, inputs[i], cfg_.head_width, Act::kPrelu));
+    const Dims dm = desc(m);
+    const std::string mname = td(m).name;
+    TensorRef mf = new_tensor(mname + ".f32", dm.h, dm.w, m.c);
+    push_op(OpKind::kDequantize, mname + ".dequantize", m, mf);
+    op.inputs.push_back(mf);
+    op.alphas.push_back(alpha);
+  }
+  TensorRef sum = new_tensor(p + ".sum", H, W, cfg_.head_width);
+  op.out = sum;
+  g_.ops.push_back(std::move(op));
+  const std::string c = p + ".outDepthConv";
+  float_keys_.push_back(p + ".sum");
+  float_keys_.push_back(c);
+  float s_sum = 1.0f;
+  if (w_.has_weights()) {
+    const ActivationQuant* a = cfg_.quantisation.find(p + ".sum");
+    if (a == nullptr) {
+      return not_found(src() + ": quantisation.activations has no entry for tensor '" + p +
+                       ".sum' (the scale of outDepthConv's bias)");
+    }
+    s_sum = a->scale;
+  }
+  const auto n = static_cast<std::size_t>(cfg_.head_width) * 9;
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::int8_t> q, w_.read_i8(c + ".Conv.qweight", n));
+  PANONAV_ASSIGN_OR_RETURN(std::vector<float> ws, w_.read(c + ".Conv.wscale", 1));
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::int32_t> bq, w_.read_i32(c + ".Conv.bias_q", 1));
+  std::vector<float> oihw(n);
+  for (std::size_t i = 0; i < n; ++i) oihw[i] = static_cast<float>(q[i]) * ws[0];
+  std::vector<float> bias = {
+      static_cast<float>(static_cast<double>(bq[0]) * double(s_sum) * double(ws[0]))};
+  TensorRef depth = new_tensor("depth", H, W, 1);
+  PANONAV_RETURN_IF_ERROR(emit_conv(c, sum, depth, 3, 1, Padding::kCircular,
+                                    WeightReader::oihw_to_ohwi(oihw, 1, cfg_.head_width, 3, 3),
+                                    std::move(bias), Act::kRelu, {}, {}));
+  return depth;
+}
+
 Result<Graph> Builder::build_decomposed() {
   const int H = cfg_.input_h;
   const int W = cfg_.input_w;
@@ -1075,9 +1134,15 @@ Result<Graph> Builder::build_decomposed() {
       TensorRef qlogits, q_circ_conv("SemanticSegmentator.outSemanticConv", ssum, cfg_.num_classes,
                                      3, true, Act::kRelu));
   const std::array<TensorRef, 3> dep_in = {d[3], d[4], d[5]};
-  PANONAV_ASSIGN_OR_RETURN(TensorRef dsum, head("DepthEstimator", dep_in, Act::kPrelu));
-  PANONAV_ASSIGN_OR_RETURN(
-      TensorRef qdepth, q_circ_conv("DepthEstimator.outDepthConv", dsum, 1, 3, false, Act::kRelu));
+  const bool float_depth = int8() && cfg_.quantisation.depth_head == "float";
+  TensorRef qdepth;
+  if (float_depth) {
+    PANONAV_ASSIGN_OR_RETURN(qdepth, float_depth_head(dep_in));
+  } else {
+    PANONAV_ASSIGN_OR_RETURN(TensorRef dsum, head("DepthEstimator", dep_in, Act::kPrelu));
+    PANONAV_ASSIGN_OR_RETURN(
+        qdepth, q_circ_conv("DepthEstimator.outDepthConv", dsum, 1, 3, false, Act::kRelu));
+  }
   TensorRef labels = new_tensor("labels", H, W, 1, DataType::kU8);
   push_op(OpKind::kArgmax, "argmax", qlogits, labels);
   TensorRef logits = qlogits, depth = qdepth;
@@ -1085,8 +1150,12 @@ Result<Graph> Builder::build_decomposed() {
     // The API's outputs are fp32: dequantised once, after the argmax on the int8 logits.
     logits = new_tensor("logits", H, W, cfg_.num_classes);
     push_op(OpKind::kDequantize, "logits.dequantize", qlogits, logits);
-    depth = new_tensor("depth", H, W, 1);
-    push_op(OpKind::kDequantize, "depth.dequantize", qdepth, depth);
+    if (float_depth) {
+      depth = qdepth;  // already fp32
+    } else {
+      depth = new_tensor("depth", H, W, 1);
+      push_op(OpKind::kDequantize, "depth.dequantize", qdepth, depth);
+    }
   }
   PANONAV_RETURN_IF_ERROR(check_activation_names());
   g_.depth = depth.tensor;

@@ -30,7 +30,7 @@ struct TensorDesc {
   bool quantised = false;
   float scale = 1.0f;
   std::int32_t zero_point = 0;
-  std::string params_of;  // set if the parameters are another tensor's (max pooling's input)
+  std::string params_of;   // set if the parameters are another tensor's (max pooling's input)
 };
 
 // A channel slice [c_offset, c_offset + c) of a tensor: split and concat cost nothing.

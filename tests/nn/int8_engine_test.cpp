@@ -7,7 +7,7 @@
 // tests/fixtures/int8/demo-lite-int8.safetensors was made from models/demo-lite.safetensors by
 //   build/panonav calibrate models/demo-lite.safetensors /work/train/lo --limit 600 --out R.json
 //   /usr/bin/python3 tools/quantize.py models/demo-lite.safetensors --ranges R.json --range mean
-//       --out tests/fixtures/int8/demo-lite-int8.safetensors
+//       --depth-head float --out tests/fixtures/int8/demo-lite-int8.safetensors
 // (training-set scenes, seeds disjoint from data/scenes and the held-out set).
 #include <gtest/gtest.h>
 
@@ -91,7 +91,7 @@ TEST(Int8Engine, LoadsAndReportsPrecision) {
 
 // Tolerances measured on the 8 sample scenes with margin: the int8 model's labels agree with
 // fp32's on >= 98.5 % of pixels (measured 99.4 %) and its depth is within 6 % mean relative
-// difference (measured 2.9 %).
+// difference (measured 2.6 %).
 TEST(Int8Engine, CloseToFp32OnSampleScenes) {
   auto m32 = Model::load(kFp32);
   auto m8 = Model::load(kInt8);
@@ -282,6 +282,19 @@ TEST(Int8Loader, RefusesBadQuantisationMetadata) {
   // spectral convolutions, which the loader asks for by name.
   e = load_error(edit_header(file, esc("\"spectral\": \"float\""), esc("\"spectral\": \"int\"")));
   EXPECT_NE(e.find("midConv.0.qweight"), std::string::npos) << e;
+  // The depth head: "float" (the fixture) or "int8" both build; anything else is refused.
+  {
+    const std::vector<std::byte> all8 =
+        edit_header(file, esc("\"depth_head\": \"float\""), esc("\"depth_head\": \"int8\""));
+    auto model = Model::from_bytes(all8, "all8.safetensors");
+    ASSERT_TRUE(model.is_ok()) << model.status().to_string();
+    EXPECT_EQ(model->config().quantisation.depth_head, "int8");
+    auto engine = Engine::create(*model);
+    ASSERT_TRUE(engine.is_ok()) << engine.status().to_string();
+    e = load_error(
+        edit_header(file, esc("\"depth_head\": \"float\""), esc("\"depth_head\": \"fp16\"")));
+    EXPECT_NE(e.find("depth_head"), std::string::npos) << e;
+  }
   // precision int8 without the document.
   e = load_error(edit_header(file, esc("\"quantisation\":"), esc("\"quantisationX\":")));
   EXPECT_NE(e.find("quantisation"), std::string::npos) << e;

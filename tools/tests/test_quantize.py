@@ -119,6 +119,7 @@ class FoldTest(unittest.TestCase):
         self.assertEqual(cfg["precision"], "int8")
         q = cfg["quantisation"]
         self.assertEqual((q["scheme"], q["version"], q["spectral"]), ("panonav.int8", 1, "float"))
+        self.assertEqual(q["depth_head"], "int8")  # quantize()'s default; the CLI's is float
         self.assertEqual(set(q["activations"]), set(ranges_doc()["activations"]))
         for name, a in q["activations"].items():
             self.assertGreater(a["scale"], 0, name)
@@ -160,7 +161,9 @@ class CliTest(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             tensors, meta = safetensors_io.load(out)
             self.assertEqual(tensors["a.qweight"].dtype, np.int8)
-            self.assertEqual(json.loads(meta["panonav"])["precision"], "int8")
+            cfg = json.loads(meta["panonav"])
+            self.assertEqual(cfg["precision"], "int8")
+            self.assertEqual(cfg["quantisation"]["depth_head"], "float")
             r = helpers.run_tool("quantize.py", model, "--ranges", ranges, "--out", out,
                                  "--qat-steps", "10")
             self.assertNotEqual(r.returncode, 0)
