@@ -17,7 +17,8 @@ namespace panonav {
 namespace {
 
 const std::string kBin = PANONAV_CLI_PATH;
-const std::string kFp32 = std::string(PANONAV_SOURCE_DIR) + "/models/demo-lite.safetensors";
+// The fp32 file the int8 fixture was made from (tests/nn/int8_engine_test.cpp says how).
+const std::string kFp32 = std::string(PANONAV_FIXTURE_DIR) + "/int8/demo-lite-fp32.safetensors";
 const std::string kInt8 = std::string(PANONAV_FIXTURE_DIR) + "/int8/demo-lite-int8.safetensors";
 const std::string kScenes = std::string(PANONAV_SOURCE_DIR) + "/data/scenes";
 const std::string kImage = std::string(PANONAV_SOURCE_DIR) + "/data/room1.png";

@@ -4,9 +4,12 @@
 // calibration graph (the int8 graph's operators in fp32) against the fused fp32 graph; and the
 // int8 loader's refusals, each naming the tensor or key at fault.
 //
-// tests/fixtures/int8/demo-lite-int8.safetensors was made from models/demo-lite.safetensors by
-//   build/panonav calibrate models/demo-lite.safetensors /work/train/lo --limit 600 --out R.json
-//   /usr/bin/python3 tools/quantize.py models/demo-lite.safetensors --ranges R.json --range mean
+// The pair under test is pinned in tests/fixtures/int8/, so that retraining the shipped demo
+// model does not move these tolerances: demo-lite-fp32.safetensors is the demo model's first
+// trained weights (stage 1, step 2000; models/README.md), and demo-lite-int8.safetensors was
+// made from it by
+//   build/panonav calibrate demo-lite-fp32.safetensors /work/train/lo --limit 600 --out R.json
+//   /usr/bin/python3 tools/quantize.py demo-lite-fp32.safetensors --ranges R.json --range mean
 //       --depth-head float --out tests/fixtures/int8/demo-lite-int8.safetensors
 // (training-set scenes, seeds disjoint from data/scenes and the held-out set).
 #include <gtest/gtest.h>
@@ -29,7 +32,7 @@
 namespace panonav {
 namespace {
 
-const std::string kFp32 = std::string(PANONAV_SOURCE_DIR) + "/models/demo-lite.safetensors";
+const std::string kFp32 = std::string(PANONAV_FIXTURE_DIR) + "/int8/demo-lite-fp32.safetensors";
 const std::string kInt8 = std::string(PANONAV_FIXTURE_DIR) + "/int8/demo-lite-int8.safetensors";
 const std::string kScenes = std::string(PANONAV_SOURCE_DIR) + "/data/scenes";
 
