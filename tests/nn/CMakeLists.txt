@@ -12,3 +12,8 @@ endif()
 panonav_add_test(nn_engine_plan_test engine_plan_test.cpp)
 panonav_add_test(nn_int8_engine_test int8_engine_test.cpp
                  ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp)
+if(PANONAV_WITH_IMAGE_IO)
+  # Reads the sample scenes (PNG); without image I/O the input-independent checks use
+  # synthetic panoramas and the accuracy check against fp32 is not built.
+  target_compile_definitions(nn_int8_engine_test PRIVATE PANONAV_TEST_IMAGE_IO)
+endif()

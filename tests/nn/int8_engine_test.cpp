@@ -36,6 +36,7 @@ const std::string kFp32 = std::string(PANONAV_FIXTURE_DIR) + "/int8/demo-lite-fp
 const std::string kInt8 = std::string(PANONAV_FIXTURE_DIR) + "/int8/demo-lite-int8.safetensors";
 const std::string kScenes = std::string(PANONAV_SOURCE_DIR) + "/data/scenes";
 
+#if defined(PANONAV_TEST_IMAGE_IO)
 // The sample scenes are 512x256; the demo model takes 256x128: 2x2 means of the RGB bytes.
 std::vector<std::vector<float>> sample_inputs(int w, int h, std::size_t count) {
   std::vector<std::vector<float>> out;
@@ -66,6 +67,36 @@ std::vector<std::vector<float>> sample_inputs(int w, int h, std::size_t count) {
   }
   return out;
 }
+#endif
+
+// Inputs for the checks that hold for any input (same bits for every thread count, the
+// calibration graph against the fp32 graph): the sample scenes where the build reads PNG, else
+// (the aarch64 cross build has no image I/O) smooth synthetic panoramas with some edges.
+std::vector<std::vector<float>> any_inputs(int w, int h, std::size_t count) {
+#if defined(PANONAV_TEST_IMAGE_IO)
+  return sample_inputs(w, h, count);
+#else
+  std::vector<std::vector<float>> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::vector<float> in(static_cast<std::size_t>(w) * h * 3);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        for (int c = 0; c < 3; ++c) {
+          const float u = static_cast<float>(x) / static_cast<float>(w);
+          const float v = static_cast<float>(y) / static_cast<float>(h);
+          const float wave = 0.5f + 0.4f * std::sin(6.2831853f * (u * static_cast<float>(c + 1) +
+                                                                  0.3f * static_cast<float>(i)));
+          const float edge = (x / 16 + y / 16 + static_cast<int>(i)) % 3 == 0 ? 0.2f : 0.0f;
+          in[(static_cast<std::size_t>(y) * w + x) * 3 + static_cast<std::size_t>(c)] =
+              std::clamp(wave * (1.0f - 0.5f * v) + edge, 0.0f, 1.0f);
+        }
+      }
+    }
+    out.push_back(std::move(in));
+  }
+  return out;
+#endif
+}
 
 struct Outputs {
   std::vector<float> depth, logits;
@@ -95,6 +126,7 @@ TEST(Int8Engine, LoadsAndReportsPrecision) {
 // Tolerances measured on the 8 sample scenes with margin: the int8 model's labels agree with
 // fp32's on >= 98.5 % of pixels (measured 99.4 %) and its depth is within 6 % mean relative
 // difference (measured 2.6 %).
+#if defined(PANONAV_TEST_IMAGE_IO)  // real scenes: needs PNG reading
 TEST(Int8Engine, CloseToFp32OnSampleScenes) {
   auto m32 = Model::load(kFp32);
   auto m8 = Model::load(kInt8);
@@ -123,12 +155,13 @@ TEST(Int8Engine, CloseToFp32OnSampleScenes) {
   EXPECT_GE(agreement, 0.985);
   EXPECT_LE(depth_rel, 0.06);
 }
+#endif
 
 TEST(Int8Engine, SameBitsForOneToFourThreadsAndNoAllocationsPerFrame) {
   auto model = Model::load(kInt8);
   ASSERT_TRUE(model.is_ok());
   const FredsnetConfig& cfg = model->config();
-  const auto inputs = sample_inputs(cfg.input_w, cfg.input_h, 1);
+  const auto inputs = any_inputs(cfg.input_w, cfg.input_h, 1);
   ASSERT_EQ(inputs.size(), 1u);
   Outputs first;
   for (int threads = 1; threads <= 4; ++threads) {
@@ -167,7 +200,7 @@ TEST(Int8Engine, CalibrationGraphMatchesFp32Graph) {
   ASSERT_TRUE(fused.is_ok() && calib.is_ok()) << calib.status().to_string();
   EXPECT_STREQ(calib->precision(), "fp32-calibration");
   const FredsnetConfig& cfg = model->config();
-  const auto inputs = sample_inputs(cfg.input_w, cfg.input_h, 2);
+  const auto inputs = any_inputs(cfg.input_w, cfg.input_h, 2);
   for (const auto& in : inputs) {
     const Outputs a = run_once(*fused, in);
     const Outputs b = run_once(*calib, in);
