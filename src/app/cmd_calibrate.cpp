@@ -52,11 +52,8 @@ int cmd_calibrate(int argc, char** argv) {
   const std::string& dir = args->positional()[1];
   const std::string out_path = args->get("out", "");
 
-  auto scenes = eval::list_scenes(dir);
+  auto scenes = eval::list_scenes(dir, args->has("limit") ? static_cast<std::size_t>(*limit) : 0);
   if (!scenes) return fail(scenes.status());
-  if (args->has("limit") && scenes->size() > static_cast<std::size_t>(*limit)) {
-    scenes->resize(static_cast<std::size_t>(*limit));
-  }
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
   const FredsnetConfig& cfg = model->config();

@@ -294,11 +294,8 @@ int cmd_eval(int argc, char** argv) {
     if (Status s = check_sectors_config(*parsed, path); !s) return fail(s);
     base = *parsed;
   }
-  auto scenes = eval::list_scenes(dir);
+  auto scenes = eval::list_scenes(dir, args->has("limit") ? static_cast<std::size_t>(*limit) : 0);
   if (!scenes) return fail(scenes.status());
-  if (args->has("limit") && scenes->size() > static_cast<std::size_t>(*limit)) {
-    scenes->resize(static_cast<std::size_t>(*limit));
-  }
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
   const FredsnetConfig& cfg = model->config();

@@ -21,7 +21,7 @@ bool is_scene_json(const std::string& name) {
 
 }  // namespace
 
-Result<std::vector<SceneFiles>> list_scenes(const std::string& dir) {
+Result<std::vector<SceneFiles>> list_scenes(const std::string& dir, std::size_t limit) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return not_found(dir + ": no such folder");
   std::vector<std::string> stems;
@@ -47,6 +47,7 @@ Result<std::vector<SceneFiles>> list_scenes(const std::string& dir) {
     }
     scenes.push_back(std::move(f));
   }
+  if (limit > 0 && scenes.size() > limit) scenes.resize(limit);
   return scenes;
 }
 

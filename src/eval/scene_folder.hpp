@@ -3,6 +3,7 @@
 // (docs/SCENEGEN.md), in index order. Load-time only: listing allocates.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,7 @@ struct SceneFiles {
 };
 
 // NotFound (naming the folder or the missing file) when the folder does not exist, holds no
-// scene, or a scene lacks one of its files.
-Result<std::vector<SceneFiles>> list_scenes(const std::string& dir);
+// scene, or a scene lacks one of its files. `limit` > 0 keeps the first `limit` scenes.
+Result<std::vector<SceneFiles>> list_scenes(const std::string& dir, std::size_t limit = 0);
 
 }  // namespace panonav::eval
