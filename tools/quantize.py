@@ -4,6 +4,8 @@
 
     /usr/bin/python3 tools/quantize.py MODEL.safetensors --calib DIR --out MODEL_INT8.safetensors
         [--limit N] [--range minmax|mean] [--panonav build/panonav] [--ranges RANGES.json]
+        [--qat-steps N [--qat-data DIR] [--qat-lr LR] [--qat-batch B]
+         [--qat-select DIR] [--qat-select-every K] [--qat-fp32-out FP32.safetensors]]
 
 1. Calibration: `panonav calibrate MODEL DIR` runs the fp32 model as the engine's calibration
    graph (the int8 graph's operators in fp32) over the scenes of DIR and writes the range of
@@ -23,7 +25,17 @@
 4. Export: the int8 layout of docs/MODEL_FORMAT.md, "int8 models"; the spectral convolutions of
    the float islands keep their fp32 tensors.
 
-Quantisation-aware training is not implemented (--qat-steps is refused, not ignored).
+5. Quantisation-aware training (--qat-steps N > 0; fredsnet/qat.py): before the export, the
+   fp32 weights are fine-tuned for N steps on training frames (--qat-data, default --calib)
+   through a simulation of the int8 graph: the activation parameters of step 2 (fixed, not
+   learned), every int8 tensor fake-quantised with the engine's rounding, weights and biases
+   folded and quantised as in step 3 (BatchNorm statistics frozen), Spectra as the float
+   island, the depth head as --depth-head says; straight-through gradients; the paper's joint
+   loss against ground truth; AdamW, cosine learning rate. With --qat-select DIR, every K steps
+   (and at step 0) the int8 file of the current weights is run by `panonav eval` on DIR and
+   the step whose worst budget (MRE +3 %, sector median +2 cm, mIoU -1 point against the input
+   model's fp32 figures on DIR) is smallest is kept. The chosen weights are then exported as in
+   steps 3-4 with the same ranges (a scale that step 3 would now widen is reported).
 """
 
 import argparse
@@ -183,6 +195,86 @@ def calibrate(panonav, model, calib, limit, threads):
         os.unlink(path)
 
 
+def eval_engine(panonav, model, scenes, threads, limit=0):
+    """`panonav eval MODEL SCENES --json`, parsed."""
+    cmd = [panonav, "eval", model, scenes, "--json", "--threads", str(threads)]
+    if limit:
+        cmd += ["--limit", str(limit)]
+    return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+
+
+def budget_score(r, ref):
+    """The worst of the three int8 budgets used, as a fraction (1.0 = on a budget): depth MRE
+    +3 % relative, sector error median +2 cm, mIoU 1 point below the fp32 reference."""
+    return max((r["mre"] / ref["mre"] - 1.0) / 0.03,
+               (r["sector_err_median_m"] - ref["sector_err_median_m"]) / 0.02,
+               (ref["miou"] - r["miou"]) / 0.01)
+
+
+def run_qat(args, tensors, meta, ranges):
+    """Quantisation-aware fine-tuning (fredsnet.qat), then the int8 export of its weights with
+    the same ranges. Returns (int8 tensors, metadata)."""
+    import torch
+    from fredsnet import export, qat, scenes
+
+    torch.set_num_threads(args.threads)
+    _, q_meta = quantize(tensors, meta, ranges, args.range, args.depth_head)
+    acts = qat.activation_table(json.loads(q_meta["panonav"])["quantisation"]["activations"])
+    model = export.load_model(args.model)
+    net = qat.QatNet(model, acts, ranges["convs"], args.depth_head)
+    data = scenes.SceneSet(args.qat_data or args.calib)
+    if data.size != (model.cfg.input_h, model.cfg.input_w):
+        raise SystemExit("quantize: %s has %dx%d frames, the model's input is %dx%d"
+                         % (data.folder, data.size[1], data.size[0], model.cfg.input_w,
+                            model.cfg.input_h))
+
+    def current():
+        t = dict(tensors)
+        t.update(export.export_arrays(model))
+        return t
+
+    select = None
+    if args.qat_select:
+        ref = eval_engine(args.panonav, args.model, args.qat_select, args.threads)
+        print("quantize: fp32 on %s: MRE %.4f mIoU %.4f sector median %.3f m"
+              % (args.qat_select, ref["mre"], ref["miou"], ref["sector_err_median_m"]),
+              flush=True)
+        fd, tmp = tempfile.mkstemp(suffix=".safetensors", prefix="panonav_qat_")
+        os.close(fd)
+
+        def select(step):
+            out, m = quantize(current(), meta, ranges, args.range, args.depth_head)
+            safetensors_io.save(tmp, out, m)
+            r = eval_engine(args.panonav, tmp, args.qat_select, args.threads)
+            score = budget_score(r, ref)
+            print("quantize: step %d int8 on %s: MRE %.4f mIoU %.4f sector median %.3f m, "
+                  "budget score %.3f" % (step, args.qat_select, r["mre"], r["miou"],
+                                         r["sector_err_median_m"], score), flush=True)
+            return score
+
+    try:
+        step, score, _ = qat.finetune(
+            net, data, args.qat_steps, lr=args.qat_lr, batch=args.qat_batch,
+            seed=args.qat_seed, select=select, select_every=args.qat_select_every,
+            log=lambda s: print(s, flush=True))
+    finally:
+        if args.qat_select:
+            os.unlink(tmp)
+    if args.qat_select:
+        print("quantize: chose step %d (budget score %.3f)" % (step, score), flush=True)
+    if args.qat_fp32_out:
+        export.export(model, args.qat_fp32_out)
+    out, new_meta = quantize(current(), meta, ranges, args.range, args.depth_head)
+    final = json.loads(new_meta["panonav"])["quantisation"]["activations"]
+    widened = [k for k, v in final.items()
+               if (np.float32(v["scale"]), v["zero_point"]) != (np.float32(acts[k][0]), acts[k][1])]
+    if widened:
+        # The fine-tuned weights needed a wider output scale somewhere: the file then differs
+        # from what was trained against there.
+        print("quantize: warning: scales widened after QAT: %s" % ", ".join(widened))
+    return out, new_meta
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("model")
@@ -196,10 +288,19 @@ def main(argv=None):
     ap.add_argument("--ranges", help="use this `panonav calibrate` output instead of running it")
     ap.add_argument("--depth-head", choices=("int8", "float"), default="float",
                     help="float: the depth head's full-resolution sum and output conv in fp32")
-    ap.add_argument("--qat-steps", type=int, default=0)
+    ap.add_argument("--qat-steps", type=int, default=0,
+                    help="quantisation-aware fine-tuning steps before the export (0: none)")
+    ap.add_argument("--qat-data", help="training frames for QAT (default: --calib)")
+    ap.add_argument("--qat-lr", type=float, default=1e-4)
+    ap.add_argument("--qat-batch", type=int, default=8)
+    ap.add_argument("--qat-seed", type=int, default=1)
+    ap.add_argument("--qat-select", help="scenegen folder on which to choose the QAT step "
+                    "(the int8 engine's budgets against the fp32 model)")
+    ap.add_argument("--qat-select-every", type=int, default=50)
+    ap.add_argument("--qat-fp32-out", help="also write the fine-tuned fp32 weights here")
     args = ap.parse_args(argv)
-    if args.qat_steps:
-        ap.error("--qat-steps: quantisation-aware training is not implemented yet")
+    if args.qat_steps < 0:
+        ap.error("--qat-steps must be >= 0")
     if args.ranges:
         with open(args.ranges) as f:
             ranges = json.load(f)
@@ -207,12 +308,18 @@ def main(argv=None):
         ranges = calibrate(args.panonav, args.model, args.calib, args.limit, args.threads)
     else:
         ap.error("give --calib DIR (or --ranges FILE)")
+    if args.qat_steps and not (args.qat_data or args.calib):
+        ap.error("--qat-steps needs training frames: --qat-data DIR (or --calib DIR)")
     tensors, meta = safetensors_io.load(args.model)
-    out, new_meta = quantize(tensors, meta, ranges, args.range, args.depth_head)
+    if args.qat_steps:
+        out, new_meta = run_qat(args, tensors, meta, ranges)
+    else:
+        out, new_meta = quantize(tensors, meta, ranges, args.range, args.depth_head)
     safetensors_io.save(args.out, out, new_meta)
-    print("wrote %s: %d tensors, %d activations (%s ranges over %s frames)"
+    print("wrote %s: %d tensors, %d activations (%s ranges over %s frames%s)"
           % (args.out, len(out), len(ranges["activations"]), args.range,
-             ranges.get("frames", "?")))
+             ranges.get("frames", "?"),
+             ", %d QAT steps" % args.qat_steps if args.qat_steps else ""))
     return 0
 
 

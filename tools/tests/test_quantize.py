@@ -2,7 +2,8 @@
 """tools/quantize.py on small hand-made tensor sets and calibration documents: BatchNorm
 folding (full and scale-only) checked against the textbook formula, shared scales of a group,
 the widening of an output scale whose requantisation factor would reach 1, the range choice,
-the int8 layout and metadata of docs/MODEL_FORMAT.md, and the refusal of --qat-steps."""
+the int8 layout and metadata of docs/MODEL_FORMAT.md, and --qat-steps refused without
+training frames (QAT itself: test_qat.py)."""
 
 import json
 import os
@@ -149,7 +150,7 @@ class FoldTest(unittest.TestCase):
 
 
 class CliTest(unittest.TestCase):
-    def test_round_trip_through_files_and_qat_refused(self):
+    def test_round_trip_through_files_and_qat_needs_frames(self):
         with tempfile.TemporaryDirectory() as d:
             model = os.path.join(d, "m.safetensors")
             ranges = os.path.join(d, "r.json")
@@ -167,7 +168,7 @@ class CliTest(unittest.TestCase):
             r = helpers.run_tool("quantize.py", model, "--ranges", ranges, "--out", out,
                                  "--qat-steps", "10")
             self.assertNotEqual(r.returncode, 0)
-            self.assertIn("not implemented", r.stderr)
+            self.assertIn("needs training frames", r.stderr)
 
 
 if __name__ == "__main__":
