@@ -33,7 +33,8 @@ if(TARGET panonav_libcamera)
 endif()
 
 add_executable(panonav_cli main.cpp cli_args.cpp cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp cmd_eval.cpp
-               cmd_record.cpp cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp fma_peak.cpp)
+               cmd_record.cpp cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp fma_peak.cpp
+               int8_peak.cpp)
 set_target_properties(panonav_cli PROPERTIES OUTPUT_NAME panonav
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(panonav_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/platform)

@@ -12,6 +12,7 @@
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
 #include "app/fma_peak.hpp"
+#include "app/int8_peak.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 
@@ -24,17 +25,19 @@ struct KindTotal {
   int count = 0;
 };
 
-// Peak of `threads` threads running the FMA loop at once (cores may share a clock budget).
-double measure_peak(int threads, const char** isa) {
+// Peak of `threads` threads running a register-only loop at once (cores may share a clock
+// budget). `one(const char** name)` measures one thread.
+template <typename One>
+double measure_peak(int threads, const char** name, One one) {
   std::vector<double> each(static_cast<std::size_t>(threads));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) {
-    pool.emplace_back([&each, t] {
+    pool.emplace_back([&each, &one, t] {
       const char* ignored;
-      each[static_cast<std::size_t>(t)] = measure_fp32_peak_gmacs(0.5, &ignored);
+      each[static_cast<std::size_t>(t)] = one(&ignored);
     });
   }
-  each[0] = measure_fp32_peak_gmacs(0.5, isa);
+  each[0] = one(name);
   for (auto& th : pool) th.join();
   double sum = 0;
   for (double e : each) sum += e;
@@ -86,8 +89,20 @@ int cmd_bench(int argc, char** argv) {
   const double gmac = static_cast<double>(engine->macs_per_frame()) * 1e-9;
   const MemoryReport mem = engine->memory();
 
+  // Both peaks, whatever the precision: an fp32 and an int8 engine are compared against
+  // the machine, not only against each other.
   const char* peak_isa = "";
-  const double peak = args->flag("peak") ? measure_peak(engine->threads(), &peak_isa) : 0.0;
+  const char* int8_peak_insn = "";
+  double peak = 0.0, int8_peak = 0.0;
+  if (args->flag("peak")) {
+    peak = measure_peak(engine->threads(), &peak_isa,
+                        [](const char** n) { return measure_fp32_peak_gmacs(0.5, n); });
+    auto isa = kernels::parse_isa(engine->isa_name());
+    if (!isa) return fail(isa.status());
+    int8_peak = measure_peak(engine->threads(), &int8_peak_insn, [&isa](const char** n) {
+      return measure_int8_peak_gmacs(*isa, 0.5, n);
+    });
+  }
   const double gmacs = gmac / (median * 1e-3);
 
   std::map<std::string, KindTotal> kinds;
@@ -97,6 +112,11 @@ int cmd_bench(int argc, char** argv) {
     k.macs += engine->profile()[i].macs;
     ++k.count;
   }
+  // The int8 peak is a figure for the int8 convolutions only (the float islands' 1x1s are
+  // fp32): their MACs over the whole frame time, as the fp32 fraction counts every conv.
+  const auto s8 = kinds.find("s8conv");
+  const double s8_gmac = s8 == kinds.end() ? 0.0 : static_cast<double>(s8->second.macs) * 1e-9;
+  const double s8_gmacs = s8_gmac / (median * 1e-3);
 
   if (args->flag("json")) {
     std::printf(
@@ -107,10 +127,14 @@ int cmd_bench(int argc, char** argv) {
         median, sorted.front(), sorted.back(), gmac, gmacs, mem.arena_bytes,
         mem.arena_lower_bound_bytes, mem.weight_bytes, engine->threads(), *frames,
         engine->isa_name(), cfg.precision.c_str());
+    std::printf("\"s8conv_gmac_per_frame\": %.4f, ", s8_gmac);
     if (peak > 0) {
+      std::printf("\"peak_gmac_per_s\": %.2f, \"peak_isa\": \"%s\", \"percent_of_peak\": %.1f, ",
+                  peak, peak_isa, 100.0 * gmacs / peak);
       std::printf(
-          "\"peak_gmac_per_s\": %.2f, \"peak_isa\": \"%s\", \"percent_of_peak\": %.1f, ",
-          peak, peak_isa, 100.0 * gmacs / peak);
+          "\"int8_peak_gmac_per_s\": %.2f, \"int8_peak_instruction\": \"%s\", "
+          "\"percent_of_int8_peak\": %.1f, ",
+          int8_peak, int8_peak_insn, 100.0 * s8_gmacs / int8_peak);
     }
     std::printf("\"kinds\": {");
     bool first = true;
@@ -132,6 +156,10 @@ int cmd_bench(int argc, char** argv) {
   if (peak > 0) {
     std::printf("peak         %.2f GMAC/s fp32 FMA (%s, %d thread(s)): %.1f%% of peak\n", peak,
                 peak_isa, engine->threads(), 100.0 * gmacs / peak);
+    std::printf(
+        "int8 peak    %.2f GMAC/s %s (%d thread(s)): int8 convs %.3f GMAC/frame, "
+        "%.1f%% of it\n",
+        int8_peak, int8_peak_insn, engine->threads(), s8_gmac, 100.0 * s8_gmacs / int8_peak);
   }
   std::printf("arena        %zu bytes planned, lower bound %zu (%.3fx)\n", mem.arena_bytes,
               mem.arena_lower_bound_bytes,

@@ -10,3 +10,6 @@ if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
   target_compile_definitions(int8_cli_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
   add_dependencies(int8_cli_test panonav_cli)
 endif()
+# The int8 peak loops of `panonav bench --peak` (no program, no image I/O needed).
+panonav_add_test(int8_peak_test int8_peak_test.cpp ${PROJECT_SOURCE_DIR}/src/app/int8_peak.cpp
+                 LINK panonav_kernels panonav_base)
