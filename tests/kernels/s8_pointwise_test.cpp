@@ -347,5 +347,90 @@ TEST(S8PointwiseVariants, SameBitsAsReferences) {
   EXPECT_GE(s8_pointwise_variants().size(), 1u);
 }
 
+// The heads' shape: five inputs from 1/16 of the output size up to the output size itself (the
+// identity taps), any channel count (full blocks and tails), random and extreme zero points,
+// negative alphas, scales that saturate, and the rows split as two threads split them.
+TEST(S8PointwiseVariants, ResizeSumAsTheHeads) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> scale(0.005f, 0.2f), alpha(-1.5f, 1.5f);
+  std::uniform_int_distribution<int> zpd(-128, 127);
+  const int oh = 16, ow = 32;
+  for (const S8PointwiseKernels& k : s8_pointwise_variants()) {
+    for (int c : {1, 5, 16, 17, 37, 128}) {
+      for (int trial = 0; trial < 4; ++trial) {
+        SCOPED_TRACE(std::string(k.isa) + ", " + std::to_string(c) + " channels, trial " +
+                     std::to_string(trial));
+        const int n = 5;
+        std::vector<S8Tensor> ins;
+        float sc[n], al[n];
+        std::int32_t zp[n];
+        for (int i = 0; i < n; ++i) {
+          ins.emplace_back(oh >> (n - 1 - i), ow >> (n - 1 - i), c);
+          fill(ins.back(), rng);
+          if (trial == 3) {  // the extremes of the int32 bound: every byte -128, zero point 127
+            for (auto& v : ins.back().data) v = -128;
+          }
+          sc[i] = scale(rng);
+          al[i] = i == 0 ? 1.0f : alpha(rng);
+          zp[i] = trial == 3 ? 127 : (trial == 2 ? (i % 2 ? -128 : 127) : zpd(rng));
+        }
+        S8ResizeSumParams sp;
+        const float out_scale = trial == 1 ? 0.01f : 0.3f;  // 0.01: mostly saturated
+        ASSERT_TRUE(s8_resize_sum_params(ResizeMode::kAlignCorners, 0.0f, n, sc, zp, al, out_scale,
+                                         zpd(rng), &sp)
+                        .is_ok());
+        S8View views[n];
+        std::vector<std::vector<S8ResizeTap>> xs(n), ys(n);
+        const S8ResizeTap* xp[n];
+        const S8ResizeTap* yp[n];
+        for (int i = 0; i < n; ++i) {
+          views[i] = ins[static_cast<std::size_t>(i)].view;
+          xs[i].resize(ow);
+          ys[i].resize(oh);
+          s8_resize_taps(views[i].w, ow, sp.mode, 0.0f, xs[i].data());
+          s8_resize_taps(views[i].h, oh, sp.mode, 0.0f, ys[i].data());
+          xp[i] = xs[i].data();
+          yp[i] = ys[i].data();
+        }
+        S8Tensor ref(oh, ow, c), got(oh, ow, c);
+        s8_resize_sum__scalar(views, ref.view, sp, 0, oh);
+        k.resize_sum(views, got.view, sp, xp, yp, 0, 7);
+        k.resize_sum(views, got.view, sp, xp, yp, 7, oh);
+        EXPECT_EQ(ref.data, got.data);
+      }
+    }
+  }
+}
+
+// Exact ties, which random scales never produce: equal scales make the multiplier a power of
+// two, and align-corners taps of 3 -> 9 and 5 -> 17 are quarters, so many sums end in exactly
+// one half, negative ones too; the variants must round them away from zero as the reference.
+TEST(S8PointwiseVariants, ResizeSumTiesAwayFromZero) {
+  std::mt19937 rng(5);
+  for (const S8PointwiseKernels& k : s8_pointwise_variants()) {
+    for (int c : {3, 16, 20}) {
+      SCOPED_TRACE(std::string(k.isa) + ", " + std::to_string(c) + " channels");
+      S8Tensor in(3, 5, c);
+      fill(in, rng);
+      const float sc[1] = {0.1f}, al[1] = {1.0f};
+      const std::int32_t zp[1] = {3};
+      S8ResizeSumParams sp;
+      ASSERT_TRUE(
+          s8_resize_sum_params(ResizeMode::kAlignCorners, 0.0f, 1, sc, zp, al, 0.1f, -2, &sp)
+              .is_ok());
+      ASSERT_EQ(sp.multiplier[0], 1 << 27);
+      std::vector<S8ResizeTap> xt(17), yt(9);
+      s8_resize_taps(5, 17, sp.mode, 0.0f, xt.data());
+      s8_resize_taps(3, 9, sp.mode, 0.0f, yt.data());
+      const S8ResizeTap* xp[1] = {xt.data()};
+      const S8ResizeTap* yp[1] = {yt.data()};
+      S8Tensor ref(9, 17, c), got(9, 17, c);
+      s8_resize_sum__scalar(&in.view, ref.view, sp, 0, 9);
+      k.resize_sum(&in.view, got.view, sp, xp, yp, 0, 9);
+      EXPECT_EQ(ref.data, got.data);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace panonav::kernels
