@@ -35,8 +35,9 @@ namespace {
 
 constexpr const char* kUsage =
     "panonav replay [--model MODEL] [--frames DIR] --out OUTDIR [--threads N] [--config FILE]";
-constexpr const char* kDefaultModel = "models/demo-lite.safetensors";
-constexpr const char* kFallbackModel = "tests/fixtures/parity/tiny18/model.safetensors";
+// The int8 demo model: within issue 9's accuracy budget of its fp32 weights
+// (models/demo-lite.safetensors, docs/QUANTISATION.md), so it is what the main job runs.
+constexpr const char* kDefaultModel = "models/demo-lite-int8.safetensors";
 constexpr const char* kDefaultFrames = "data/scenes";
 // Replayed frames are stamped as if they came at 30 frames per second.
 constexpr std::uint64_t kFrameNs = 33333333;
@@ -46,26 +47,15 @@ bool exists(const std::string& p) {
   return std::filesystem::exists(p, ec);
 }
 
-// The default model is still being trained; until it is in models/, say so and take the tiny
-// test model, whose random weights exercise every stage but whose sectors mean nothing.
 Result<std::string> resolve_model(const Args& args, const std::optional<DaemonConfig>& config) {
   if (args.has("model")) return args.get("model", "");
   if (config && config->model.path != ModelConfig().path) return config->model.path;
-  if (exists(kDefaultModel)) return std::string(kDefaultModel);
   for (const char* root : {".", PANONAV_SOURCE_DIR}) {
-    const std::string p = std::string(root) + "/" + kFallbackModel;
-    if (exists(p)) {
-      std::fprintf(stderr,
-                   "panonav replay: %s is not there yet (the demo model is still being "
-                   "trained); using the random-weight test model %s instead: every stage runs, "
-                   "but its depth, labels and sectors are meaningless. Pass --model FILE for a "
-                   "real one.\n",
-                   kDefaultModel, p.c_str());
-      return p;
-    }
+    const std::string p = std::string(root) + "/" + kDefaultModel;
+    if (exists(p)) return p;
   }
-  return not_found(std::string(kDefaultModel) + " is missing (the demo model is still being " +
-                   "trained) and so is the fallback test model; pass --model FILE");
+  return not_found(std::string("the default model ") + kDefaultModel +
+                   " is missing (run from the source tree, or pass --model FILE)");
 }
 
 double bearing_deg(const SectorScan& scan, int i) {

@@ -141,6 +141,21 @@ TEST(ReplayCli, SummariesLogAndOverlays) {
   EXPECT_EQ(data_lines, static_cast<int>(frames.size()));
 }
 
+// The README's main job: no --model means the shipped int8 demo model, whose sectors on the
+// sample scenes are the demo's (mean of per-scene medians 0.144 m when it shipped; the fp32
+// demo gives 0.228 m): a loose bound that a random or wrong model cannot meet.
+TEST(ReplayCli, DefaultModelIsTheInt8Demo) {
+  const std::string out = temp_dir("default_model");
+  const auto r = panonav::testing::run_command("cd " + std::string(PANONAV_SOURCE_DIR) + " && " +
+                                               kBin + " replay --out " + out + " --threads 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("models/demo-lite-int8.safetensors (256x128"), std::string::npos) << r.out;
+  const std::regex summary_re(R"(sector error over 8 scenes: mean of medians ([0-9.]+) m)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, summary_re)) << r.out;
+  EXPECT_LT(std::stod(m[1].str()), 0.35) << r.out;
+}
+
 TEST(ReplayCli, CanplayerReplaysTheLog) {
   const int s = socket(PF_CAN, SOCK_RAW, 1);
   if (s < 0) GTEST_SKIP() << "no CAN sockets here (canplayer needs one even for stdout=)";

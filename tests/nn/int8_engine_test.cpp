@@ -123,20 +123,27 @@ TEST(Int8Engine, LoadsAndReportsPrecision) {
   EXPECT_STREQ(engine->precision(), "int8");
 }
 
-// Tolerances measured on the 8 sample scenes with margin: the int8 model's labels agree with
-// fp32's on >= 98.5 % of pixels (measured 99.4 %) and its depth is within 6 % mean relative
-// difference (measured 2.6 %).
 #if defined(PANONAV_TEST_IMAGE_IO)  // real scenes: needs PNG reading
-TEST(Int8Engine, CloseToFp32OnSampleScenes) {
-  auto m32 = Model::load(kFp32);
-  auto m8 = Model::load(kInt8);
-  ASSERT_TRUE(m32.is_ok() && m8.is_ok());
+struct Agreement {
+  double labels = 0.0;     // fraction of pixels with the same label
+  double depth_rel = 0.0;  // mean of |int8 - fp32| / max(fp32, 0.1 m)
+};
+
+Agreement int8_against_fp32(const std::string& fp32_path, const std::string& int8_path) {
+  auto m32 = Model::load(fp32_path);
+  auto m8 = Model::load(int8_path);
+  EXPECT_TRUE(m32.is_ok() && m8.is_ok()) << fp32_path << ", " << int8_path;
+  if (!m32.is_ok() || !m8.is_ok()) return {};
+  EXPECT_TRUE(m8->config().is_int8()) << int8_path;
+  EXPECT_EQ(m8->config().input_w, m32->config().input_w);
+  EXPECT_EQ(m8->config().input_h, m32->config().input_h);
   auto e32 = Engine::create(*m32);
   auto e8 = Engine::create(*m8);
-  ASSERT_TRUE(e32.is_ok() && e8.is_ok());
+  EXPECT_TRUE(e32.is_ok() && e8.is_ok());
+  if (!e32.is_ok() || !e8.is_ok()) return {};
   const FredsnetConfig& cfg = m32->config();
   const auto inputs = sample_inputs(cfg.input_w, cfg.input_h, 8);
-  ASSERT_EQ(inputs.size(), 8u);
+  EXPECT_EQ(inputs.size(), 8u);
   std::uint64_t agree = 0, pixels = 0;
   double rel = 0.0;
   for (const auto& in : inputs) {
@@ -148,12 +155,34 @@ TEST(Int8Engine, CloseToFp32OnSampleScenes) {
     }
     pixels += a.labels.size();
   }
-  const double agreement = static_cast<double>(agree) / static_cast<double>(pixels);
-  const double depth_rel = rel / static_cast<double>(pixels);
-  std::printf("[ int8 vs fp32 ] labels agree %.2f %%, depth mean relative difference %.2f %%\n",
-              100.0 * agreement, 100.0 * depth_rel);
-  EXPECT_GE(agreement, 0.985);
-  EXPECT_LE(depth_rel, 0.06);
+  if (pixels == 0) return {};
+  Agreement r{static_cast<double>(agree) / static_cast<double>(pixels),
+              rel / static_cast<double>(pixels)};
+  std::printf("[ int8 vs fp32 ] %s: labels agree %.2f %%, depth mean relative difference %.2f %%\n",
+              int8_path.c_str(), 100.0 * r.labels, 100.0 * r.depth_rel);
+  return r;
+}
+
+// Tolerances measured on the 8 sample scenes with margin: the int8 model's labels agree with
+// fp32's on >= 98.5 % of pixels (measured 99.4 %) and its depth is within 6 % mean relative
+// difference (measured 2.6 %).
+TEST(Int8Engine, CloseToFp32OnSampleScenes) {
+  const Agreement a = int8_against_fp32(kFp32, kInt8);
+  EXPECT_GE(a.labels, 0.985);
+  EXPECT_LE(a.depth_rel, 0.06);
+}
+
+// The shipped pair (models/): the int8 file the main job runs must stay the quantisation of
+// the shipped fp32 weights, so that retraining one without re-quantising shows here. Measured
+// 98.69 % and 5.77 %: further from fp32 than the pinned pair, because its 99.9 % quantile
+// ranges clip activation tails that the averaged extremes kept (held-out accuracy against the
+// ground truth is the same or better: docs/QUANTISATION.md).
+TEST(Int8Engine, ShippedDemoInt8CloseToShippedFp32) {
+  const std::string dir = std::string(PANONAV_SOURCE_DIR) + "/models/";
+  const Agreement a =
+      int8_against_fp32(dir + "demo-lite.safetensors", dir + "demo-lite-int8.safetensors");
+  EXPECT_GE(a.labels, 0.975);
+  EXPECT_LE(a.depth_rel, 0.08);
 }
 #endif
 
