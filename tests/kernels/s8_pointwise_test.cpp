@@ -402,6 +402,71 @@ TEST(S8PointwiseVariants, ResizeSumAsTheHeads) {
   }
 }
 
+// The adds as the engine calls them: channels of a wider tensor (FastFC writes its two halves
+// into one tensor, so the pixel stride is twice the channels), in place (out = a), dense
+// tensors whose channel count is or is not a multiple of 16, extreme multipliers and shifts,
+// fused ReLU, and the rows split in two.
+TEST(S8PointwiseVariants, AddsOnStridedAndAliasedViews) {
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> zpd(-128, 127);
+  std::uniform_int_distribution<std::int32_t> md(-2147483647, 2147483647);
+  for (const S8PointwiseKernels& k : s8_pointwise_variants()) {
+    for (int c : {1, 4, 5, 16, 17, 32, 48, 64}) {
+      for (int stride_mul : {1, 2}) {
+        for (int trial = 0; trial < 3; ++trial) {
+          SCOPED_TRACE(std::string(k.isa) + ", " + std::to_string(c) + " channels, stride x" +
+                       std::to_string(stride_mul) + ", trial " + std::to_string(trial));
+          const int h = 6, w = 7;
+          const std::size_t stride = static_cast<std::size_t>(c) * stride_mul;
+          auto strided = [&](std::vector<std::int8_t>& buf, int off) {
+            buf.resize(static_cast<std::size_t>(h) * w * stride);
+            for (auto& v : buf) v = static_cast<std::int8_t>(zpd(rng));
+            return S8View{buf.data() + (stride_mul == 2 ? off : 0), h, w, c, stride};
+          };
+          std::vector<std::int8_t> ba, bb, bo1, bo2;
+          const S8View a = strided(ba, c), b = strided(bb, 0);
+          S8View o1 = strided(bo1, c), o2 = strided(bo2, c);
+          bo2 = bo1;  // same bytes outside the written channels
+          S8AddParams ap;
+          ap.a_zero_point = zpd(rng);
+          ap.b_zero_point = zpd(rng);
+          ap.a_multiplier = md(rng);
+          ap.b_multiplier = md(rng);
+          ap.rshift = trial == 0 ? 1 : (trial == 1 ? 62 : 38);
+          ap.out_zero_point = zpd(rng);
+          if (trial == 2) ap.qmin = ap.out_zero_point;  // fused ReLU
+          s8_add__scalar(a, b, o1, ap, 0, h);
+          k.add(a, b, o2, ap, 0, 2);
+          k.add(a, b, o2, ap, 2, h);
+          EXPECT_EQ(bo1, bo2) << "add";
+          // In place: out = a.
+          std::vector<std::int8_t> in1 = ba, in2 = ba;
+          S8View a1 = a, a2 = a;
+          a1.data = in1.data() + (a.data - ba.data());
+          a2.data = in2.data() + (a.data - ba.data());
+          s8_add__scalar(a1, b, a1, ap, 0, h);
+          k.add(a2, b, a2, ap, 0, h);
+          EXPECT_EQ(in1, in2) << "add in place";
+          std::vector<float> slopes(static_cast<std::size_t>(c));
+          for (int i = 0; i < c; ++i) slopes[static_cast<std::size_t>(i)] = 0.13f * (i % 9) - 0.5f;
+          std::vector<std::int32_t> neg(static_cast<std::size_t>(c));
+          S8PreluAddParams pp;
+          ASSERT_TRUE(s8_prelu_add_params(trial == 1 ? 0.2f : 0.01f, zpd(rng), slopes.data(), c,
+                                          0.03f, zpd(rng), 0.05f, zpd(rng), neg.data(), &pp)
+                          .is_ok());
+          s8_prelu_add__scalar(a, b, o1, pp, 0, h);
+          k.prelu_add(a, b, o2, pp, 0, 3);
+          k.prelu_add(a, b, o2, pp, 3, h);
+          EXPECT_EQ(bo1, bo2) << "prelu add";
+          s8_prelu_add__scalar(a1, b, a1, pp, 0, h);
+          k.prelu_add(a2, b, a2, pp, 0, h);
+          EXPECT_EQ(in1, in2) << "prelu add in place";
+        }
+      }
+    }
+  }
+}
+
 // Exact ties, which random scales never produce: equal scales make the multiplier a power of
 // two, and align-corners taps of 3 -> 9 and 5 -> 17 are quarters, so many sums end in exactly
 // one half, negative ones too; the variants must round them away from zero as the reference.

@@ -22,36 +22,54 @@ inline __mmask16 block_mask(int c, int c0) {
   return c - c0 >= 16 ? __mmask16{0xFFFF} : static_cast<__mmask16>((1u << (c - c0)) - 1u);
 }
 
-}  // namespace
+// The final step every operator here shares, on 16 int64 sums held as the even and the odd
+// lanes of two vectors (vpmuldq's layout): round(t, n) with ties away from zero, in the biased
+// form (t + 2^(n-1) - [t < 0]) >> n, plus the zero point, clamped in int64 to [lo, hi] (as the
+// references clamp before narrowing), then the 16 results as bytes in channel order.
+struct Requant {
+  __m512i half, one, zo, lo, hi;
+  __m128i shift;
+  Requant(int rshift, std::int32_t zero_point, std::int32_t qmin, std::int32_t qmax)
+      : half(_mm512_set1_epi64(std::int64_t{1} << (rshift - 1))),
+        one(_mm512_set1_epi64(1)),
+        zo(_mm512_set1_epi64(zero_point)),
+        lo(_mm512_set1_epi64(qmin)),
+        hi(_mm512_set1_epi64(qmax)),
+        shift(_mm_cvtsi32_si128(rshift)) {}
+  __m512i lanes(__m512i t) const {
+    const __mmask8 neg = _mm512_cmplt_epi64_mask(t, _mm512_setzero_si512());
+    t = _mm512_add_epi64(t, half);
+    t = _mm512_mask_sub_epi64(t, neg, t, one);
+    t = _mm512_add_epi64(_mm512_sra_epi64(t, shift), zo);
+    return _mm512_min_epi64(_mm512_max_epi64(t, lo), hi);
+  }
+  __m128i bytes(__m512i even, __m512i odd) const {
+    const __m512i r =
+        _mm512_mask_blend_epi32(__mmask16{0xAAAA}, lanes(even), _mm512_slli_epi64(lanes(odd), 32));
+    return _mm512_cvtepi32_epi8(r);
+  }
+};
 
-void s8_resize__avx512(const S8View& in, const S8View& out, const S8ResizeParams& p,
-                       const S8ResizeTap* xt, const S8ResizeTap* yt, int rb, int re) {
-  body_resize_rows(in, out, p, xt, yt, rb, re);
+// acc * m for 16 int32 lanes and one multiplier (int32 in every 64-bit lane's low half), as
+// exact int64 products split into even and odd lanes.
+inline void mul_add_even_odd(__m512i acc, __m512i m, __m512i* even, __m512i* odd) {
+  *even = _mm512_add_epi64(*even, _mm512_mul_epi32(acc, m));
+  *odd = _mm512_add_epi64(*odd, _mm512_mul_epi32(_mm512_srli_epi64(acc, 32), m));
 }
-// The reference's rule, rearranged without changing a bit: the four Q11 x Q11 weights of a tap
-// always sum to exactly 2^22, so sum_i m_i * acc_i equals sum_i m_i * (sum w * q) minus the
-// constant sum_i m_i * z_i * 2^22, which is added once per output (int64) instead of
-// subtracting z from every loaded byte. sum w * q stays within int32 (|q| <= 128:
-// |sum| <= 2^29), the products m_i * acc are exact int64 (vpmuldq on the even and odd lanes
-// separately), the rounding is the biased form of s8_rounding_rshift and the clamp happens in
-// int64 before the narrowing, as in the reference.
-void s8_resize_sum__avx512(const S8View* in, const S8View& out, const S8ResizeSumParams& p,
-                           const S8ResizeTap* const* xt, const S8ResizeTap* const* yt, int rb,
-                           int re) {
-  const int n = p.inputs;
+
+// The rows of a sum of n bilinear resizes (n = 1: a plain resize), see s8_resize_sum__avx512.
+void resize_sum_rows(const S8View* in, const S8View& out, int n, const std::int32_t* multiplier,
+                     const std::int32_t* in_zero_point, int rshift, std::int32_t out_zero_point,
+                     const S8ResizeTap* const* xt, const S8ResizeTap* const* yt, int rb, int re) {
   std::int64_t zero_term = 0;
   for (int i = 0; i < n; ++i) {
-    zero_term -= static_cast<std::int64_t>(p.multiplier[i]) * p.in_zero_point[i] *
+    zero_term -= static_cast<std::int64_t>(multiplier[i]) * in_zero_point[i] *
                  (std::int64_t{1} << (2 * kS8ResizeWeightBits));
   }
-  const __m512i half = _mm512_set1_epi64(std::int64_t{1} << (p.rshift - 1));
+  const Requant rq(rshift, out_zero_point, -128, 127);
   const __m512i base = _mm512_set1_epi64(zero_term);
-  const __m512i one = _mm512_set1_epi64(1);
-  const __m128i shift = _mm_cvtsi32_si128(p.rshift);
-  const __m512i zo = _mm512_set1_epi64(p.out_zero_point);
-  const __m512i lo = _mm512_set1_epi64(-128), hi = _mm512_set1_epi64(127);
   __m512i mult[kS8ResizeSumMaxInputs];
-  for (int i = 0; i < n; ++i) mult[i] = _mm512_set1_epi64(p.multiplier[i]);
+  for (int i = 0; i < n; ++i) mult[i] = _mm512_set1_epi64(multiplier[i]);
   const int c = out.c;
   for (int y = rb; y < re; ++y) {
     const std::int8_t* row0[kS8ResizeSumMaxInputs];
@@ -82,29 +100,134 @@ void s8_resize_sum__avx512(const S8View* in, const S8View& out, const S8ResizeSu
           acc = _mm512_add_epi32(acc, _mm512_mullo_epi32(q01, _mm512_set1_epi32(wy0[i] * tx.w1)));
           acc = _mm512_add_epi32(acc, _mm512_mullo_epi32(q10, _mm512_set1_epi32(wy1[i] * tx.w0)));
           acc = _mm512_add_epi32(acc, _mm512_mullo_epi32(q11, _mm512_set1_epi32(wy1[i] * tx.w1)));
-          even = _mm512_add_epi64(even, _mm512_mul_epi32(acc, mult[i]));
-          odd = _mm512_add_epi64(odd, _mm512_mul_epi32(_mm512_srli_epi64(acc, 32), mult[i]));
+          mul_add_even_odd(acc, mult[i], &even, &odd);
         }
-        auto finish = [&](__m512i t) {
-          const __mmask8 neg = _mm512_cmplt_epi64_mask(t, _mm512_setzero_si512());
-          t = _mm512_mask_sub_epi64(_mm512_add_epi64(t, half), neg, _mm512_add_epi64(t, half), one);
-          t = _mm512_add_epi64(_mm512_sra_epi64(t, shift), zo);
-          return _mm512_min_epi64(_mm512_max_epi64(t, lo), hi);
-        };
-        const __m512i r = _mm512_mask_blend_epi32(__mmask16{0xAAAA}, finish(even),
-                                                  _mm512_slli_epi64(finish(odd), 32));
-        _mm_mask_storeu_epi8(o + c0, m, _mm512_cvtepi32_epi8(r));
+        _mm_mask_storeu_epi8(o + c0, m, rq.bytes(even, odd));
       }
     }
   }
 }
+
+// Runs f(offset in views[0], in views[1], in views[2], first channel, mask) over the blocks of
+// 16 channels of rows [rb, re) of three views of one shape: as one flat run of bytes when
+// every view is dense (pixel stride = channels: the narrow tensors then fill whole vectors;
+// a block may then span pixels, and "first channel" is that of its first byte), else pixel by
+// pixel.
+template <typename F>
+inline void for_blocks(const S8View* views, int nviews, const S8View& out, int rb, int re, F&& f) {
+  bool dense = true;
+  for (int v = 0; v < nviews; ++v) dense = dense && views[v].pixel_stride == std::size_t(out.c);
+  if (dense) {
+    const std::size_t begin = static_cast<std::size_t>(rb) * out.w * out.c;
+    const std::size_t end = static_cast<std::size_t>(re) * out.w * out.c;
+    for (std::size_t i = begin; i < end; i += 16) {
+      const int left = end - i >= 16 ? 16 : static_cast<int>(end - i);
+      f(i, i, i, i % static_cast<std::size_t>(out.c), block_mask(left, 0));
+    }
+    return;
+  }
+  for (int y = rb; y < re; ++y) {
+    for (int x = 0; x < out.w; ++x) {
+      for (int c0 = 0; c0 < out.c; c0 += 16) {
+        const std::size_t pix = static_cast<std::size_t>(y) * out.w + x;
+        f(pix * views[0].pixel_stride + c0, pix * views[1].pixel_stride + c0,
+          pix * views[2].pixel_stride + c0, static_cast<std::size_t>(c0), block_mask(out.c, c0));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void s8_resize__avx512(const S8View& in, const S8View& out, const S8ResizeParams& p,
+                       const S8ResizeTap* xt, const S8ResizeTap* yt, int rb, int re) {
+  // One input of the resize-sum loop: the same rule (Q22 taps, one multiplier, one rounding
+  // on the shift of s8_conv_multiplier, in [31, 62]); |m * sum w q| < 2^60, so the int64
+  // sums cannot overflow.
+  resize_sum_rows(&in, out, 1, &p.multiplier, &p.in_zero_point, p.rshift, p.out_zero_point, &xt,
+                  &yt, rb, re);
+}
+
+// The reference's rule, rearranged without changing a bit: the four Q11 x Q11 weights of a tap
+// always sum to exactly 2^22, so sum_i m_i * acc_i equals sum_i m_i * (sum w * q) minus the
+// constant sum_i m_i * z_i * 2^22, which is added once per output (int64) instead of
+// subtracting z from every loaded byte. sum w * q stays within int32 (|q| <= 128:
+// |sum| <= 2^29), the products m_i * acc are exact int64 (vpmuldq on the even and odd lanes
+// separately; |m_i| <= 2^28, so 16 inputs and the constant stay below 2^62), the rounding is
+// the biased form of s8_rounding_rshift and the clamp happens in int64 before the narrowing,
+// as in the reference.
+void s8_resize_sum__avx512(const S8View* in, const S8View& out, const S8ResizeSumParams& p,
+                           const S8ResizeTap* const* xt, const S8ResizeTap* const* yt, int rb,
+                           int re) {
+  resize_sum_rows(in, out, p.inputs, p.multiplier, p.in_zero_point, p.rshift, p.out_zero_point, xt,
+                  yt, rb, re);
+}
+
+// s8_add's rule with the zero points folded into one int64 constant:
+// (a - za) * ma + (b - zb) * mb = a * ma + b * mb - (za * ma + zb * mb), all exact (< 2^41).
 void s8_add__avx512(const S8View& a, const S8View& b, const S8View& out, const S8AddParams& p,
                     int rb, int re) {
-  body_add_rows(a, b, out, p, rb, re);
+  const Requant rq(p.rshift, p.out_zero_point, p.qmin, p.qmax);
+  const __m512i base =
+      _mm512_set1_epi64(-(static_cast<std::int64_t>(p.a_zero_point) * p.a_multiplier +
+                          static_cast<std::int64_t>(p.b_zero_point) * p.b_multiplier));
+  const __m512i ma = _mm512_set1_epi64(p.a_multiplier), mb = _mm512_set1_epi64(p.b_multiplier);
+  const S8View views[3] = {a, b, out};
+  for_blocks(views, 3, out, rb, re,
+             [&](std::size_t ia, std::size_t ib, std::size_t io, std::size_t, __mmask16 m) {
+               const __m512i qa = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, a.data + ia));
+               const __m512i qb = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, b.data + ib));
+               __m512i even = base, odd = base;
+               mul_add_even_odd(qa, ma, &even, &odd);
+               mul_add_even_odd(qb, mb, &even, &odd);
+               _mm_mask_storeu_epi8(out.data + io, m, rq.bytes(even, odd));
+             });
 }
+
+// The PReLU add: the multiplier of a chosen per lane by the sign of a - za (the slope's on the
+// negative side, per channel), then as s8_add.
 void s8_prelu_add__avx512(const S8View& a, const S8View& b, const S8View& out,
                           const S8PreluAddParams& p, int rb, int re) {
-  body_prelu_add_rows(a, b, out, p, rb, re);
+  const Requant rq(p.rshift, p.out_zero_point, -128, 127);
+  const __m512i za = _mm512_set1_epi32(p.a_zero_point);
+  const __m512i base =
+      _mm512_set1_epi64(-static_cast<std::int64_t>(p.b_zero_point) * p.b_multiplier);
+  const __m512i mpos = _mm512_set1_epi32(p.a_multiplier);
+  const __m512i mb = _mm512_set1_epi64(p.b_multiplier);
+  const int c = out.c;
+  // The per-channel multipliers repeat every c bytes: a flat run needs whole blocks of 16 to
+  // hold whole channel groups, so only tensors of a multiple of 16 channels go flat.
+  const S8View views[3] = {a, b, out};
+  auto block = [&](std::size_t ia, std::size_t ib, std::size_t io, std::size_t ch, __mmask16 m) {
+    const __m512i da =
+        _mm512_sub_epi32(_mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, a.data + ia)), za);
+    const __m512i qb = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, b.data + ib));
+    const __m512i mneg = _mm512_maskz_loadu_epi32(m, p.a_neg_multiplier + ch);
+    const __mmask16 neg = _mm512_cmplt_epi32_mask(da, _mm512_setzero_si512());
+    const __m512i mav = _mm512_mask_blend_epi32(neg, mpos, mneg);
+    __m512i even = base, odd = base;
+    even = _mm512_add_epi64(even, _mm512_mul_epi32(da, mav));
+    odd = _mm512_add_epi64(odd,
+                           _mm512_mul_epi32(_mm512_srli_epi64(da, 32), _mm512_srli_epi64(mav, 32)));
+    mul_add_even_odd(qb, mb, &even, &odd);
+    _mm_mask_storeu_epi8(out.data + io, m, rq.bytes(even, odd));
+  };
+  if (c % 16 == 0) {
+    for_blocks(views, 3, out, rb, re,
+               [&](std::size_t ia, std::size_t ib, std::size_t io, std::size_t ch, __mmask16 m) {
+                 block(ia, ib, io, ch, m);  // ch: a multiple of 16, so no block wraps around
+               });
+    return;
+  }
+  for (int y = rb; y < re; ++y) {
+    for (int x = 0; x < out.w; ++x) {
+      const std::size_t pix = static_cast<std::size_t>(y) * out.w + x;
+      for (int c0 = 0; c0 < c; c0 += 16) {
+        block(pix * a.pixel_stride + c0, pix * b.pixel_stride + c0, pix * out.pixel_stride + c0,
+              static_cast<std::size_t>(c0), block_mask(c, c0));
+      }
+    }
+  }
 }
 
 }  // namespace panonav::kernels
