@@ -6,11 +6,10 @@
 
 - convs.json: the `convs` list of a `panonav calibrate` document of the lite architecture
   (which fp32 tensors make each int8 conv; it depends on the architecture, not the weights);
-- rgb.png: one 256x128 training-set panorama (made with /work/train/lo/000105_rgb.png, a
-  frame on which the simulation and the engine agree to float32 rounding: on 8 training
-  frames, 100-107, three agreed so and five differed by 0.3-0.6 % in depth, where one value
-  within float32 error of a rounding boundary rounds the other way in a low-resolution tensor
-  and the difference spreads to the whole output);
+- rgb.png: one 256x128 training-set panorama (made with /work/train/lo/000100_rgb.png, a
+  frame on which requantising the convolutions in float32 (QatNet(exact=False)) already
+  differs from the engine: 0.46 % in depth, 99.77 % of labels; the exact simulation gives the
+  engine's labels and depth there, as on the other 7 training frames 101-107 measured);
 - engine_depth.npy, engine_labels.npy: the int8 engine's depth and labels for it with the
   pinned int8 test pair (tests/fixtures/int8/demo-lite-int8.safetensors).
 """

@@ -5,7 +5,8 @@
     /usr/bin/python3 tools/quantize.py MODEL.safetensors --calib DIR --out MODEL_INT8.safetensors
         [--limit N] [--range minmax|mean] [--panonav build/panonav] [--ranges RANGES.json]
         [--qat-steps N [--qat-data DIR] [--qat-lr LR] [--qat-batch B]
-         [--qat-select DIR] [--qat-select-every K] [--qat-fp32-out FP32.safetensors]]
+         [--qat-select DIR] [--qat-select-every K] [--qat-fp32-out FP32.safetensors]
+         [--qat-float-requant]]
 
 1. Calibration: `panonav calibrate MODEL DIR` runs the fp32 model as the engine's calibration
    graph (the int8 graph's operators in fp32) over the scenes of DIR and writes the range of
@@ -28,7 +29,8 @@
 5. Quantisation-aware training (--qat-steps N > 0; fredsnet/qat.py): before the export, the
    fp32 weights are fine-tuned for N steps on training frames (--qat-data, default --calib)
    through a simulation of the int8 graph: the activation parameters of step 2 (fixed, not
-   learned), every int8 tensor fake-quantised with the engine's rounding, weights and biases
+   learned), every int8 tensor fake-quantised with the engine's integer arithmetic and
+   rounding (--qat-float-requant: the convolutions requantised in float32), weights and biases
    folded and quantised as in step 3 (BatchNorm statistics frozen), Spectra as the float
    island, the depth head as --depth-head says; straight-through gradients; the paper's joint
    loss against ground truth; AdamW, cosine learning rate. With --qat-select DIR, every K steps
@@ -221,7 +223,8 @@ def run_qat(args, tensors, meta, ranges):
     _, q_meta = quantize(tensors, meta, ranges, args.range, args.depth_head)
     acts = qat.activation_table(json.loads(q_meta["panonav"])["quantisation"]["activations"])
     model = export.load_model(args.model)
-    net = qat.QatNet(model, acts, ranges["convs"], args.depth_head)
+    net = qat.QatNet(model, acts, ranges["convs"], args.depth_head,
+                     exact=not args.qat_float_requant)
     data = scenes.SceneSet(args.qat_data or args.calib)
     if data.size != (model.cfg.input_h, model.cfg.input_w):
         raise SystemExit("quantize: %s has %dx%d frames, the model's input is %dx%d"
@@ -298,6 +301,9 @@ def main(argv=None):
                     "(the int8 engine's budgets against the fp32 model)")
     ap.add_argument("--qat-select-every", type=int, default=50)
     ap.add_argument("--qat-fp32-out", help="also write the fine-tuned fp32 weights here")
+    ap.add_argument("--qat-float-requant", action="store_true",
+                    help="simulate the convolutions' requantisation in float32 instead of the "
+                    "engine's integer arithmetic (fredsnet/qat.py, exact=False)")
     args = ap.parse_args(argv)
     if args.qat_steps < 0:
         ap.error("--qat-steps must be >= 0")

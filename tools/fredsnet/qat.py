@@ -20,10 +20,19 @@ fake-quantised where the engine quantises it:
 - the depth head as "depth_head": "float" (int8 mediators, fp32 sum, outDepthConv with its
   int8 weights and int32 bias as real values) or "int8".
 
-Not simulated: the difference between requantising an exact int32 accumulator with an
-integer multiplier (the engine) and rounding the float32 product of dequantised values
-(here), which moves a value across a rounding boundary only when it lies within float32
-error of it. Gradients pass the roundings straight through (inside the clamp range).
+The integer operators are reproduced exactly (exact=True, the default): each convolution's
+int32 accumulator from the int8 inputs and weights (in float64, exact below 2^53), its
+per-channel multiplier and shift (qsim.conv_requant_params) and PReLU's negative-side one,
+the adds', resizes' and resize-sum's integer multipliers, all rounded in int64 as the
+kernels round. What is float in the engine (the Spectra island, the fp32 depth head) is float
+here too, in another order of operations, so a value within float32 error of a rounding
+boundary after it may still round the other way (not seen on the frames measured:
+docs/QUANTISATION.md). exact=False requantises the convolutions in float32 instead (the
+float32 product of dequantised values rounded), which differs from the engine only at such
+boundaries but then spreads through the low-resolution layers.
+
+Gradients pass the roundings straight through (inside the clamp range) to the float32
+computation of the same values.
 """
 
 import copy
@@ -34,6 +43,8 @@ from typing import Dict, List, Sequence, Tuple
 import numpy as np
 import torch
 import torch.nn.functional as F
+
+from . import qsim
 
 BN_EPS = 1e-5
 RESIZE_ONE = 2048  # Q11 tap weights of the int8 resize kernels
@@ -79,6 +90,41 @@ def align_corners_matrix(n_in: int, n_out: int, q11: bool) -> torch.Tensor:
     return torch.from_numpy(m.astype(np.float32))
 
 
+def resize_taps(n_in: int, n_out: int, align_corners: bool, scale_factor: float = 0.0):
+    """[n_out, n_in] integer Q11 tap weights of s8_resize_tap (float32 source position, the
+    fraction rounded half away from zero to 1/2048, w0 = 2048 - w1)."""
+    m = np.zeros((n_out, n_in), dtype=np.float64)
+    if align_corners:
+        scale = np.float32(n_in - 1) / np.float32(n_out - 1) if n_out > 1 else np.float32(0)
+    else:
+        scale = np.float32(1.0 / float(scale_factor))
+    for d in range(n_out):
+        if align_corners:
+            src = np.float32(scale * np.float32(d))
+        else:
+            src = np.float32(np.float32(scale * np.float32(np.float32(d) + np.float32(0.5)))
+                             - np.float32(0.5))
+            src = max(src, np.float32(0.0))
+        i0 = min(int(src), n_in - 1)
+        i1 = i0 + (1 if i0 < n_in - 1 else 0)
+        l1 = np.float32(src - np.float32(i0))
+        w1 = int(np.floor(np.float32(l1 * np.float32(RESIZE_ONE)) + 0.5))
+        m[d, i0] += RESIZE_ONE - w1
+        m[d, i1] += w1
+    return torch.from_numpy(m)
+
+
+def rounding_rshift(p: torch.Tensor, n: int) -> torch.Tensor:
+    """qsim.rounding_rshift on int64 tensors: round(p / 2^n), ties away from zero."""
+    return (p + (1 << (n - 1)) - (p < 0).to(torch.int64)) >> n
+
+
+def on_shift(real: float, rshift: int) -> int:
+    """A real factor as an integer multiplier on a given shift (s8_prelu_add_params' on_scale)."""
+    m = int(math.floor(math.ldexp(abs(real), rshift) + 0.5))
+    return -m if real < 0 else m
+
+
 def up(x):
     return F.interpolate(x, scale_factor=2.0, mode="bilinear", align_corners=False)
 
@@ -92,10 +138,11 @@ class QatNet(torch.nn.Module):
 
     acts: engine tensor name -> (scale, zero_point), e.g. the activations an int8 file holds
     (quantize.quantize's metadata). convs: the calibration document's `convs` list.
-    `enabled = False` runs the same graph without any quantisation (the fp32 reference)."""
+    `enabled = False` runs the same graph without any quantisation (the fp32 reference);
+    `exact` as in the module's docstring."""
 
     def __init__(self, model, acts: Dict[str, Tuple[float, int]], convs: List[dict],
-                 depth_head: str = "float"):
+                 depth_head: str = "float", exact: bool = True):
         super().__init__()
         if depth_head not in ("float", "int8"):
             raise ValueError("depth_head %r" % depth_head)
@@ -107,6 +154,7 @@ class QatNet(torch.nn.Module):
             self.groups.setdefault(c["group"] or c["store"], []).append(c["store"])
         self.depth_head = depth_head
         self.enabled = True
+        self.exact = exact
         # keep_vars: the Parameters themselves, under every name a shared module has (FastFC's
         # AF1 is also bnaf1.1), as the calibration document may use either.
         self._params = model.state_dict(keep_vars=True)
@@ -172,19 +220,59 @@ class QatNet(torch.nn.Module):
     def conv(self, store: str, x, out: str, k: int, stride: int = 1, circular: bool = False,
              act: str = "none", quant_out: bool = True):
         (w, b), = self.weights([store])
-        return self._conv(x, w, b, store, out, k, stride, circular, act, quant_out)
+        return self._conv(x, w, b, [store], out, k, stride, circular, act, quant_out)
 
-    def _conv(self, x, w, b, store, out, k, stride, circular, act, quant_out=True):
+    def _conv(self, x, w, b, stores, out, k, stride, circular, act, quant_out=True):
         p = k // 2
+        xp = x
         if circular and p:
-            x = F.pad(x, (p, p, p, p), mode="circular")
+            xp = F.pad(x, (p, p, p, p), mode="circular")
             p = 0
-        y = F.conv2d(x, w, b, stride, p)
+        y = F.conv2d(xp, w, b, stride, p)
+        slopes = self.t(self.convs[stores[0]]["prelu"]) if act == "prelu" else None
         if act == "relu":
             y = F.relu(y)
         elif act == "prelu":
-            y = F.prelu(y, self.t(self.convs[store]["prelu"]))
-        return self.fq(y, out, act == "relu") if quant_out else y
+            y = F.prelu(y, slopes)
+        if not quant_out or not self.enabled:
+            return y
+        if not self.exact:
+            return self.fq(y, out, act == "relu")
+        return self._int_conv(xp, stores, out, stride, p, act, slopes, y)
+
+    def _int_conv(self, xp, stores, out, stride, pad, act, slopes, y):
+        """The engine's integer convolution: int32 accumulator (exact in float64: every
+        product and partial sum is an integer below 2^31), per-channel multiplier and shift
+        (qsim.conv_requant_params), PReLU's negative-side multiplier, one rounding."""
+        c = self.convs[stores[0]]
+        folded = {m: self._folded(m) for m in self.groups[c["group"] or stores[0]]}
+        sw = self._wscale(list(folded), folded).detach()
+        s_in = self.acts[c["input"]][0]
+        wi, bi = [], None
+        for st in stores:
+            w, b = folded[st]
+            wi.append(torch.clamp(round_half_away(w.detach() / sw.view(-1, 1, 1, 1)), -127, 127))
+            bq = torch.from_numpy(qsim.quantize_bias(b.detach().numpy(), s_in, sw.numpy())
+                                  .astype(np.int64))
+            bi = bq if bi is None else bi + bq
+        acc = F.conv2d(self.ints(xp, c["input"]).double(), torch.cat(wi, 1).double(),
+                       bi.double(), stride, pad).to(torch.int64)
+        sl = slopes.detach().numpy() if slopes is not None else None
+        rq = qsim.conv_requant_params(s_in, sw.numpy(), self.acts[out][0], sl)
+        rq = torch.from_numpy(rq.astype(np.int64)).view(4, 1, -1, 1, 1)
+        mult, shift = rq[0], rq[1]
+        if act == "prelu":
+            neg = acc < 0
+            mult, shift = torch.where(neg, rq[2], mult), torch.where(neg, rq[3], shift)
+        prod = acc * mult
+        half = torch.bitwise_left_shift(torch.ones_like(shift), shift - 1)
+        r = torch.bitwise_right_shift(prod + half - (prod < 0).to(torch.int64), shift)
+        s, z = self.acts[out]
+        qmin = max(-128, z) if act == "relu" else -128
+        q = torch.clamp(r + z, qmin, 127)
+        o = ((q - z).double() * s).float()
+        yc = torch.clamp(y, s * (qmin - z), s * (127 - z))
+        return yc + (o - yc).detach()
 
     def circ(self, p: str, x, k: int, act: str, out: str = ""):
         return self.conv(p + ".Conv", x, out or p, k, circular=True, act=act)
@@ -194,35 +282,138 @@ class QatNet(torch.nn.Module):
         x = self.circ(p + ".layer1.2", x, 3, act)
         return self.circ(p + ".layer1.4", x, 1, act)
 
-    def resnet_block(self, p: str, x, stride: int):
-        identity = x
+    # -- the integer operators without weights ------------------------------------------
+    # Their arithmetic is reproduced exactly, in int64 (float64 only where every value is an
+    # integer below 2^53): their real factors are often simple ratios of scales, so float32
+    # rounding would put values on the wrong side of exact ties systematically.
+    def ints(self, x, name: str) -> torch.Tensor:
+        """q - z of a fake-quantised tensor (its values are exact multiples of its scale)."""
+        return round_half_away(x.detach().double() / self.acts[name][0]).to(torch.int64)
+
+    def requant(self, p: torch.Tensor, rshift: int, name: str, y, relu: bool = False):
+        """The int8 value clamp(round(p / 2^rshift) + z), dequantised, with the float y's
+        straight-through gradient."""
+        s, z = self.acts[name]
+        qmin = max(-128, z) if relu else -128
+        q = torch.clamp(rounding_rshift(p, rshift) + z, qmin, 127)
+        out = ((q - z).double() * s).float()
+        yc = torch.clamp(y, s * (qmin - z), s * (127 - z))
+        return yc + (out - yc).detach()
+
+    def add(self, a, an: str, b, bn: str, alpha, out: str, relu: bool = False):
+        """s8_add: out = clamp(z + round((a - za) ma + (b - zb) mb, rshift))."""
+        y = a + alpha * b
+        if relu:
+            y = F.relu(y)
+        if not self.enabled:
+            return y
+        s_out = np.float64(self.acts[out][0])
+        al = float(np.float32(float(alpha)))
+        ma, mb, sh = qsim.add_multipliers(np.float64(self.acts[an][0]) / s_out,
+                                          al * np.float64(self.acts[bn][0]) / s_out)
+        return self.requant(self.ints(a, an) * ma + self.ints(b, bn) * mb, sh, out, y, relu)
+
+    def prelu_add(self, a, an: str, slopes, b, bn: str, out: str):
+        """s8_prelu_add: PReLU(a) + b in one rounding, the slope in a per-channel multiplier."""
+        y = F.prelu(a, slopes) + b
+        if not self.enabled:
+            return y
+        s_out = np.float64(self.acts[out][0])
+        pos = np.float64(self.acts[an][0]) / s_out
+        rb = np.float64(self.acts[bn][0]) / s_out
+        sl = slopes.detach().double().numpy()
+        big = pos
+        for r in sl * pos:
+            if abs(r) > abs(big):
+                big = r
+        _, mb, sh = qsim.add_multipliers(big, rb)
+        ma = on_shift(pos, sh)
+        mneg = torch.tensor([on_shift(r, sh) for r in sl * pos], dtype=torch.int64)
+        ia = self.ints(a, an)
+        mult = torch.where(ia < 0, mneg.view(1, -1, 1, 1), torch.tensor(ma, dtype=torch.int64))
+        return self.requant(ia * mult + self.ints(b, bn) * mb, sh, out, y)
+
+    def _taps(self, n_in: int, n_out: int, align: bool, factor: float):
+        key = (n_in, n_out, align, factor)
+        if key not in self._resize_cache:
+            self._resize_cache[key] = resize_taps(n_in, n_out, align, factor)
+        return self._resize_cache[key]
+
+    def _resize_acc(self, x, name: str, h: int, w: int, align: bool, factor: float = 0.0):
+        """(int64 accumulator sum wy wx (q - z), float32 resize of x with the same weights)."""
+        my = self._taps(x.shape[-2], h, align, factor)
+        mx = self._taps(x.shape[-1], w, align, factor)
+        y = torch.einsum("yh,nchw,xw->ncyx", (my / RESIZE_ONE).float(), x,
+                         (mx / RESIZE_ONE).float())
+        if not self.enabled:
+            return None, y
+        acc = torch.einsum("yh,nchw,xw->ncyx", my, self.ints(x, name).double(), mx)
+        return acc.to(torch.int64), y
+
+    def resize(self, x, name: str, factor: float, out: str):
+        """s8_resize_bilinear, half-pixel: Q11 taps, one requantisation by s_in / s_out / 2^22."""
+        h, w = int(x.shape[-2] * factor), int(x.shape[-1] * factor)
+        acc, y = self._resize_acc(x, name, h, w, False, factor)
+        if not self.enabled:
+            return y
+        m, sh = qsim.conv_multiplier(np.float64(self.acts[name][0]) /
+                                     np.float64(self.acts[out][0]) / 2.0 ** 22)
+        return self.requant(acc * m, sh, out, y)
+
+    def resize_sum(self, xs, names, alphas, h: int, w: int, out: str):
+        """s8_resize_sum: sum_i alpha_i upAC(x_i), one common shift, one rounding."""
+        accs, y = [], None
+        for x, n, a in zip(xs, names, alphas):
+            acc, yi = self._resize_acc(x, n, h, w, True)
+            accs.append(acc)
+            y = yi if y is None else y + a * yi
+        if not self.enabled:
+            return y
+        s_out = np.float64(self.acts[out][0])
+        real = [float(np.float32(float(a))) * np.float64(self.acts[n][0]) / s_out / 2.0 ** 22
+                for n, a in zip(names, alphas)]
+        sh = 28 - math.frexp(max(abs(r) for r in real))[1]
+        total = sum(acc * on_shift(r, sh) for acc, r in zip(accs, real))
+        return self.requant(total, sh, out, y)
+
+    # -- the network ----------------------------------------------------------------------
+    def resnet_block(self, p: str, x, xn: str, stride: int):
+        identity, idn = x, xn
         if p + ".downsample.0" in self.convs:
             identity = self.conv(p + ".downsample.0", x, p + ".downsample", 1, stride)
+            idn = p + ".downsample"
         a = self.conv(p + ".conv1", x, p + ".conv1", 3, stride, act="relu")
         last = self.conv(p + ".conv2", a, p + ".conv2", 3)
-        return self.fq(F.relu(last + identity), p, relu=True)
+        return self.add(last, p + ".conv2", identity, idn, 1.0, p, relu=True)
 
     def backbone(self, x):
+        """(x1..x4, their engine names)."""
         p = "feature_extractor.encoder."
         enc = self.model.feature_extractor.encoder
+        if p + "layer1.0.conv3" in self.convs:
+            raise ValueError("bottleneck ResNets are not simulated")
         x = self.conv(p + "conv1", x, p + "conv1", 7, 2, act="relu")
         x = F.max_pool2d(x, 3, 2, 1)  # on int8 values: exact, keeps the input's parameters
-        feats = []
+        name = p + "conv1"
+        feats, names = [], []
         for s in range(1, 5):
             for b in range(len(getattr(enc, "layer%d" % s))):
-                x = self.resnet_block("%slayer%d.%d" % (p, s, b), x, 2 if s > 1 and b == 0 else 1)
+                blk = "%slayer%d.%d" % (p, s, b)
+                x = self.resnet_block(blk, x, name, 2 if s > 1 and b == 0 else 1)
+                name = blk
             feats.append(x)
-        return feats
+            names.append(name)
+        return feats, names
 
-    def fourier_block(self, name: str, x):
+    def fourier_block(self, name: str, x, xn: str):
         f = name + ".block.0"
         s = f + ".conv_gg"
         h = x.shape[1] // 2
         loc, glo = x[:, :h], x[:, h:]
         (wll, bll), (wgl, bgl) = self.weights([f + ".conv_ll", f + ".conv_gl"])
-        lg1 = self._conv(x, torch.cat([wll, wgl], 1), bll + bgl, f + ".conv_ll",
+        lg1 = self._conv(x, torch.cat([wll, wgl], 1), bll + bgl, [f + ".conv_ll", f + ".conv_gl"],
                          f + ".conv_ll+gl", 3, 1, False, "prelu")
-        out_loc = self.fq(lg1 + loc, f)
+        out_loc = self.add(lg1, f + ".conv_ll+gl", loc, xn, 1.0, f)
         lg = self.conv(f + ".conv_lg", loc, f + ".conv_lg", 3)
         a = self.conv(s + ".inConv.0", glo, s + ".a", 1, act="prelu")
         spectra = self.model.get_submodule(s)
@@ -233,8 +424,8 @@ class QatNet(torch.nn.Module):
         r = torch.fft.irfft2(torch.complex(g[..., :half], g[..., half:]), s=a.shape[-2:]) + a
         t = self.fq(r, s + ".irfft")
         oc = self.conv(s + ".outConv", t, s + ".outConv", 1)
-        pre = self.fq(lg + oc, f + ".bnaf2")
-        out_glo = self.fq(F.prelu(pre, self.t(f + ".bnaf2.1.weight")) + glo, f)
+        pre = self.add(lg, f + ".conv_lg", oc, s + ".outConv", 1.0, f + ".bnaf2")
+        out_glo = self.prelu_add(pre, f + ".bnaf2", self.t(f + ".bnaf2.1.weight"), glo, xn, f)
         return torch.cat([out_loc, out_glo], 1)
 
     def _resize_matrix(self, n_in: int, n_out: int, q11: bool):
@@ -252,13 +443,20 @@ class QatNet(torch.nn.Module):
 
     def head_sum(self, p: str, feats, act: str, h: int, w: int, quantised: bool):
         head = self.model.get_submodule(p)
-        q11 = quantised and self.enabled
-        total = None
+        ms, names, alphas = [], [], []
         for i, x in enumerate(feats):
-            m = self.wconv("%s.ScaleMediator.%d" % (p, i), x, act)
-            u = self.up_aligned(m, h, w, q11)
-            total = u if total is None else total + head.alphas[i] * u
-        return self.fq(total, p + ".sum") if quantised else total
+            n = "%s.ScaleMediator.%d" % (p, i)
+            ms.append(self.wconv(n, x, act))
+            names.append(n + ".layer1.4")
+            alphas.append(head.alphas[i] if i else 1.0)
+        if quantised:
+            return self.resize_sum(ms, names, alphas, h, w, p + ".sum")
+        # The fp32 resize-sum of the float depth head (exact float fractions).
+        total = None
+        for m, a in zip(ms, alphas):
+            u = self.up_aligned(m, h, w, False)
+            total = u if total is None else total + a * u
+        return total
 
     def forward(self, rgb: torch.Tensor):
         """rgb [N,3,H,W] in [0,1] -> (depth [N,1,H,W], logits [N,C,H,W]) as the engine gives
@@ -266,29 +464,36 @@ class QatNet(torch.nn.Module):
         m = self.model
         h, w = rgb.shape[-2:]
         x = self.fq((rgb - m._mean) / m._std, "input")
-        x1, x2, x3, x4 = self.backbone(x)
-        xs = [x1, x2, x3, x4]
-        f = [self.fourier_block("Encoder.FB1", x1)]
+        xs, xn = self.backbone(x)
+        f = [self.fourier_block("Encoder.FB1", xs[0], xn[0])]
+        fn = ["Encoder.FB1.block.0"]
         for i in range(1, 4):
             n = str(i)
-            dn = self.fq(down(f[-1]), "Encoder.down" + n)
+            dn = self.resize(f[-1], fn[-1], 0.5, "Encoder.down" + n)
             c = self.wconv("Encoder.convB" + n, dn)
-            t = self.fq(c + xs[i], "Encoder.convB%s.add" % n)
-            f.append(self.fourier_block("Encoder.FB%d" % (i + 1), t))
+            t = self.add(c, "Encoder.convB%s.layer1.4" % n, xs[i], xn[i], 1.0,
+                         "Encoder.convB%s.add" % n)
+            f.append(self.fourier_block("Encoder.FB%d" % (i + 1), t, "Encoder.convB%s.add" % n))
+            fn.append("Encoder.FB%d.block.0" % (i + 1))
         z = self.wconv("Encoder.convB4", f[3])
         dec = m.Decoder
         c = self.wconv("Decoder.convB4", z)
-        d = [self.fourier_block("Decoder.FB4", self.fq(c + dec.alpha4 * f[3], "Decoder.convB4.add"))]
+        t = self.add(c, "Decoder.convB4.layer1.4", f[3], fn[3], dec.alpha4, "Decoder.convB4.add")
+        d = [self.fourier_block("Decoder.FB4", t, "Decoder.convB4.add")]
+        dn_ = ["Decoder.FB4.block.0"]
         for k in (3, 2, 1):
             n = str(k)
             u = self.wconv("Decoder.convB" + n, d[-1])
-            upx = self.fq(up(u), "Decoder.up%s.resize" % n)
-            t = self.fq(upx + getattr(dec, "alpha" + n) * f[k - 1], "Decoder.up" + n)
-            d.append(self.fourier_block("Decoder.FB" + n, t))
+            upx = self.resize(u, "Decoder.convB%s.layer1.4" % n, 2.0, "Decoder.up%s.resize" % n)
+            t = self.add(upx, "Decoder.up%s.resize" % n, f[k - 1], fn[k - 1],
+                         getattr(dec, "alpha" + n), "Decoder.up" + n)
+            d.append(self.fourier_block("Decoder.FB" + n, t, "Decoder.up" + n))
+            dn_.append("Decoder.FB%s.block.0" % n)
         for uidx in (1, 2):
             p = "Decoder.U%d" % uidx
             c = self.wconv(p + ".0", d[-1])
-            d.append(self.fourier_block(p + ".2", self.fq(up(c), p + ".up")))
+            upx = self.resize(c, p + ".0.layer1.4", 2.0, p + ".up")
+            d.append(self.fourier_block(p + ".2", upx, p + ".up"))
         ssum = self.head_sum("SemanticSegmentator", d[1:6], "relu", h, w, True)
         logits = self.circ("SemanticSegmentator.outSemanticConv", ssum, 3, "relu")
         p = "DepthEstimator"
@@ -300,7 +505,7 @@ class QatNet(torch.nn.Module):
             # its bias sits on the grid of the file's DepthEstimator.sum scale.
             dsum = self.head_sum(p, d[3:6], "prelu", h, w, False)
             (wd, bd), = self.weights([p + ".outDepthConv.Conv"])
-            depth = self._conv(dsum, wd, bd, p + ".outDepthConv.Conv", "", 3, 1, True, "relu",
+            depth = self._conv(dsum, wd, bd, [p + ".outDepthConv.Conv"], "", 3, 1, True, "relu",
                                quant_out=False)
         return depth, logits
 

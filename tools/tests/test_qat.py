@@ -2,6 +2,7 @@
 """fredsnet.qat, the quantisation-aware forward pass, against independent expectations:
 
 - its fake quantisation against qsim's integer quantise/dequantise, ties included;
+- its integer convolution, add and PReLU add against qsim and quantize.py;
 - its align-corners resize against torch's (float) and the Q11 rule (int8);
 - its fake-quantised weights and biases against the int8 file quantize.py wrote for the pinned
   test pair (tests/fixtures/int8), every convolution of the network;
@@ -18,6 +19,7 @@ import torch
 import torch.nn.functional as F
 from PIL import Image
 
+import quantize
 from fredsnet import export, qat, qsim, safetensors_io
 from tests import helpers
 
@@ -84,6 +86,88 @@ class ResizeTest(unittest.TestCase):
             self.assertGreater(np.abs(q - f).max(), 0.0)  # the rounding is really applied
 
 
+class TinyConv(torch.nn.Module):
+    """conv + BN + PReLU under the names a calibration document would give them."""
+
+    def __init__(self, seed):
+        super().__init__()
+        g = torch.Generator().manual_seed(seed)
+        self.c = torch.nn.Conv2d(3, 5, 3, padding=1)
+        self.bn = torch.nn.BatchNorm2d(5)
+        self.p = torch.nn.PReLU(5)
+        with torch.no_grad():
+            self.c.weight.copy_(torch.randn(5, 3, 3, 3, generator=g))
+            self.c.bias.copy_(torch.randn(5, generator=g))
+            self.bn.weight.copy_(torch.rand(5, generator=g) + 0.5)
+            self.bn.bias.copy_(torch.randn(5, generator=g))
+            self.bn.running_mean.copy_(torch.randn(5, generator=g))
+            self.bn.running_var.copy_(torch.rand(5, generator=g) + 0.2)
+            self.p.weight.copy_(torch.tensor([0.25, -0.5, 0.0, 1.5, 0.1]))
+
+
+CONV = [{"store": "c", "bias": "c.bias", "bn": "bn", "bn_scale_only": False, "input": "in",
+         "group": "", "output": "out", "prelu": "p.weight"}]
+
+
+class IntegerOpsTest(unittest.TestCase):
+    """The integer operators against qsim (and quantize.py for the weights)."""
+
+    def test_conv_matches_qsim(self):
+        for seed in range(3):
+            model = TinyConv(seed)
+            s_in, z_in = qsim.activation_params(-1.5, 2.0)
+            s_out, z_out = qsim.activation_params(-3.0, 9.0)
+            net = qat.QatNet(model, {"in": (s_in, z_in), "out": (s_out, z_out)}, CONV)
+            r = np.random.default_rng(seed)
+            xq = r.integers(-128, 128, size=(7, 9, 3)).astype(np.int8)
+            x = torch.from_numpy(qsim.dequantize(xq, s_in, z_in)).permute(2, 0, 1)[None]
+            with torch.no_grad():
+                got = net.conv("c", x, "out", 3, act="prelu")[0].permute(1, 2, 0).numpy()
+            tensors = {k: v.detach().numpy() for k, v in model.state_dict().items()}
+            ranges = {"activations": {"in": {"min": float(s_in * (-128 - z_in)),
+                                              "max": float(s_in * (127 - z_in))},
+                                       "out": {"min": -3.0, "max": 9.0}}, "convs": CONV}
+            meta = {"panonav": json.dumps({"precision": "fp32"})}
+            q, m = quantize.quantize(tensors, meta, ranges, "minmax")
+            acts = json.loads(m["panonav"])["quantisation"]["activations"]
+            self.assertEqual((np.float32(acts["out"]["scale"]), acts["out"]["zero_point"]),
+                             (np.float32(s_out), z_out))
+            w = q["c.qweight"].transpose(0, 2, 3, 1)
+            rq = qsim.conv_requant_params(s_in, q["c.wscale"], s_out, tensors["p.weight"])
+            want = qsim.conv2d(xq, w, q["c.bias_q"], z_in, rq, z_out, pad=1,
+                               activation="prelu")
+            np.testing.assert_array_equal(got, qsim.dequantize(want, s_out, z_out))
+
+    def test_add_and_prelu_add_match_qsim_on_ties(self):
+        net = qat.QatNet(TinyConv(0), {"in": (1.0, 0), "out": (1.0, 0)}, CONV)
+        r = np.random.default_rng(5)
+        # s_a / s_out = 1/2 exactly: every odd (a - za) lands on a tie.
+        net.acts.update({"a": (0.5, -3), "b": (0.37, 11), "o": (1.0, 2)})
+        qa = r.integers(-128, 128, size=(1, 5, 6, 7))
+        qb = r.integers(-128, 128, size=(1, 5, 6, 7))
+        a = torch.from_numpy(qsim.dequantize(qa, 0.5, -3))
+        b = torch.from_numpy(qsim.dequantize(qb, 0.37, 11))
+        for alpha in (1.0, -0.75):
+            with torch.no_grad():
+                got = net.add(a, "a", b, "b", alpha, "o").numpy()
+            ma, mb, sh = qsim.add_multipliers(0.5, np.float64(np.float32(alpha)) * np.float64(
+                np.float32(0.37)))
+            want = qsim.add(qa, qb, -3, 11, ma, mb, sh, 2)
+            np.testing.assert_array_equal(got, qsim.dequantize(want, 1.0, 2))
+        slopes = torch.tensor([0.25, -0.5, 0.0, 1.5, 0.1])
+        with torch.no_grad():
+            got = net.prelu_add(a, "a", slopes, b, "b", "o").numpy()
+        # One rounding of PReLU(a) + b: the exact real value, rounded half away from zero.
+        real = (np.where(qa + 3 < 0, slopes.numpy().reshape(1, -1, 1, 1).astype(np.float64), 1.0)
+                * (qa + 3) * 0.5 + (qb - 11) * np.float64(np.float32(0.37)))
+        want = np.clip(qsim.round_half_away(real) + 2, -128, 127) - 2
+        diff = np.abs(got - want)
+        # Multipliers are 31-bit: only values within 2^-30 of a tie may round differently.
+        near = np.abs(np.abs(real - np.floor(real)) - 0.5) < 1e-6
+        self.assertTrue(np.all(diff[~near] == 0))
+        self.assertTrue(np.any(near & (qa + 3 >= 0)))
+
+
 class WeightsTest(unittest.TestCase):
     def test_every_conv_matches_the_quantised_file(self):
         net, q = fixture_net()
@@ -120,19 +204,22 @@ class EngineTest(unittest.TestCase):
             rel = float(np.mean(np.abs(d[valid] - want_depth[valid]) / want_depth[valid]))
             return float(np.mean(labels == want_labels)), rel
 
+        # The integer simulation: the engine's labels, its depth to float32 rounding (the
+        # float island and the fp32 depth head are float in both, in different orders).
         labels_equal, depth_rel = agreement()
-        # On this frame the engine and the simulation agree to float32 rounding (measured: every
-        # label, depth within 1e-6 relative). On others a value within float32 error of a
-        # rounding boundary can round the other way in one low-resolution tensor and move every
-        # output pixel a little (make_qat_fixture.py: 3 of 8 training frames bit-identical, the
-        # rest within 0.6 % in depth, 99.7 % of labels).
         self.assertEqual(labels_equal, 1.0)
-        self.assertLess(depth_rel, 1e-4)
-        # The same graph without quantisation (fp32) is far from the engine: the check sees it.
+        self.assertLess(depth_rel, 1e-5)
+        # Convolutions requantised in float32: on this frame one value lands on the other side
+        # of a rounding boundary and the difference spreads (measured 0.46 % in depth).
+        net.exact = False
+        labels_fl, depth_rel_fl = agreement()
+        self.assertGreater(depth_rel_fl, 1e-3)
+        self.assertGreater(labels_fl, 0.995)
+        # Without quantisation the graph is further still: the check sees the quantisation.
         net.enabled = False
         labels_fp, depth_rel_fp = agreement()
-        self.assertLess(labels_fp, 0.995)
-        self.assertGreater(depth_rel_fp, 0.01)
+        self.assertLess(labels_fp, labels_fl)
+        self.assertGreater(depth_rel_fp, depth_rel_fl)
 
 
 class FinetuneTest(unittest.TestCase):
