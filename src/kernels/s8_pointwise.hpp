@@ -122,12 +122,22 @@ using S8AddFn = void (*)(const S8View& a, const S8View& b, const S8View& out, co
                          int row_begin, int row_end);
 using S8PreluAddFn = void (*)(const S8View& a, const S8View& b, const S8View& out,
                               const S8PreluAddParams& p, int row_begin, int row_end);
+using S8QuantizeFn = void (*)(const F32View& in, float scale, std::int32_t zero_point,
+                              const S8View& out, int row_begin, int row_end);
+using S8DequantizeFn = void (*)(const S8View& in, float scale, std::int32_t zero_point,
+                                const F32View& out, int row_begin, int row_end);
+using S8NormalizeFn = void (*)(const float* rgb, std::size_t rgb_row_stride, const float mean[3],
+                               const float std[3], float scale, std::int32_t zero_point,
+                               const S8View& out, int row_begin, int row_end);
 struct S8PointwiseKernels {
   const char* isa;
   S8ResizeFn resize;
   S8ResizeSumFn resize_sum;
   S8AddFn add;
   S8PreluAddFn prelu_add;
+  S8QuantizeFn quantize;
+  S8DequantizeFn dequantize;
+  S8NormalizeFn normalize;
 };
 // The variant for `isa` (kScalar, kAvx2, kAvx512 on x86-64; others get the portable one).
 const S8PointwiseKernels& s8_pointwise_kernels(Isa isa);

@@ -11,6 +11,7 @@
 
 #include "kernels/s8_add.hpp"
 #include "kernels/s8_pointwise.hpp"
+#include "kernels/s8_requant.hpp"
 
 namespace panonav::kernels {
 namespace {
@@ -178,6 +179,85 @@ inline void body_prelu_add_rows(const S8View& a, const S8View& b, const S8View& 
   for (int y = row_begin; y < row_end; ++y) {
     for (int x = 0; x < out.w; ++x) {
       body_prelu_add_pixel(a.at(y, x), b.at(y, x), p, out.at(y, x), out.c);
+    }
+  }
+}
+
+// The float islands' edges and the input normalisation. Dense views (pixel stride = channels)
+// run as one flat loop per row, so narrow tensors vectorise across pixels; the arithmetic per
+// element is the same either way (one IEEE division or multiply, exact conversions).
+inline void body_quantize_rows(const F32View& in, float scale, std::int32_t zero_point,
+                               const S8View& out, int row_begin, int row_end) {
+  const bool dense =
+      in.pixel_stride == std::size_t(out.c) && out.pixel_stride == std::size_t(out.c);
+  for (int y = row_begin; y < row_end; ++y) {
+    if (dense) {
+      const float* __restrict i = in.at(y, 0);
+      std::int8_t* __restrict o = out.at(y, 0);
+      const int n = out.w * out.c;
+      for (int k = 0; k < n; ++k) o[k] = body_quantize(i[k], scale, zero_point);
+      continue;
+    }
+    for (int x = 0; x < out.w; ++x) {
+      const float* __restrict i = in.at(y, x);
+      std::int8_t* __restrict o = out.at(y, x);
+      body_channels(out.c, [&](int c) { o[c] = body_quantize(i[c], scale, zero_point); });
+    }
+  }
+}
+
+inline void body_dequantize_rows(const S8View& in, float scale, std::int32_t zero_point,
+                                 const F32View& out, int row_begin, int row_end) {
+  const bool dense =
+      in.pixel_stride == std::size_t(out.c) && out.pixel_stride == std::size_t(out.c);
+  for (int y = row_begin; y < row_end; ++y) {
+    if (dense) {
+      const std::int8_t* __restrict i = in.at(y, 0);
+      float* __restrict o = out.at(y, 0);
+      const int n = out.w * out.c;
+      for (int k = 0; k < n; ++k) o[k] = s8_dequantize(i[k], scale, zero_point);
+      continue;
+    }
+    for (int x = 0; x < out.w; ++x) {
+      const std::int8_t* __restrict i = in.at(y, x);
+      float* __restrict o = out.at(y, x);
+      body_channels(out.c, [&](int c) { o[c] = s8_dequantize(i[c], scale, zero_point); });
+    }
+  }
+}
+
+// The RGB rows are interleaved, so when the output is dense (3 bytes a pixel) the channel of
+// element k is k % 3: the per-channel mean and std are read from 3-periodic tables.
+inline void body_normalize_rows(const float* rgb, std::size_t rgb_row_stride, const float mean[3],
+                                const float std[3], float scale, std::int32_t zero_point,
+                                const S8View& out, int row_begin, int row_end) {
+  for (int y = row_begin; y < row_end; ++y) {
+    const float* __restrict row = rgb + static_cast<std::size_t>(y) * rgb_row_stride;
+    if (out.pixel_stride == 3) {
+      std::int8_t* __restrict o = out.at(y, 0);
+      const int n = 3 * out.w;
+      int k = 0;
+      // Blocks of 48 elements (16 pixels): the channel pattern of each block is the same.
+      float m48[48], s48[48];
+      for (int j = 0; j < 48; ++j) {
+        m48[j] = mean[j % 3];
+        s48[j] = std[j % 3];
+      }
+      for (; k + 48 <= n; k += 48) {
+        for (int j = 0; j < 48; ++j) {
+          o[k + j] = body_quantize((row[k + j] - m48[j]) / s48[j], scale, zero_point);
+        }
+      }
+      for (; k < n; ++k) {
+        o[k] = body_quantize((row[k] - mean[k % 3]) / std[k % 3], scale, zero_point);
+      }
+      continue;
+    }
+    for (int x = 0; x < out.w; ++x) {
+      std::int8_t* o = out.at(y, x);
+      for (int c = 0; c < 3; ++c) {
+        o[c] = body_quantize((row[3 * x + c] - mean[c]) / std[c], scale, zero_point);
+      }
     }
   }
 }

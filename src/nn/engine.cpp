@@ -183,8 +183,8 @@ void Engine::Impl::run_s8_op(const Op& op, const float* rgb, std::size_t row_str
       const kernels::S8View out = s8view(op.out);
       const nn::TensorDesc& d = desc(op.out);
       for_rows(out.h, [&](int b, int e) {
-        kernels::s8_normalize_rgb__scalar(rgb, row_stride, config.mean.data(), config.std.data(),
-                                          d.scale, d.zero_point, out, b, e);
+        s8pw->normalize(rgb, row_stride, config.mean.data(), config.std.data(), d.scale,
+                        d.zero_point, out, b, e);
       });
       break;
     }
@@ -232,18 +232,15 @@ void Engine::Impl::run_s8_op(const Op& op, const float* rgb, std::size_t row_str
       const kernels::F32View in = view(op.in);
       const kernels::S8View out = s8view(op.out);
       const nn::TensorDesc& d = desc(op.out);
-      for_rows(out.h, [&](int b, int e) {
-        kernels::s8_quantize_f32__scalar(in, d.scale, d.zero_point, out, b, e);
-      });
+      for_rows(out.h, [&](int b, int e) { s8pw->quantize(in, d.scale, d.zero_point, out, b, e); });
       break;
     }
     case OpKind::kDequantize: {
       const kernels::S8View in = s8view(op.in);
       const kernels::F32View out = view(op.out);
       const nn::TensorDesc& d = desc(op.in);
-      for_rows(out.h, [&](int b, int e) {
-        kernels::s8_dequantize_f32__scalar(in, d.scale, d.zero_point, out, b, e);
-      });
+      for_rows(out.h,
+               [&](int b, int e) { s8pw->dequantize(in, d.scale, d.zero_point, out, b, e); });
       break;
     }
     case OpKind::kArgmax: {

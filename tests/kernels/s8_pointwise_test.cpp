@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -463,6 +464,76 @@ TEST(S8PointwiseVariants, AddsOnStridedAndAliasedViews) {
           EXPECT_EQ(in1, in2) << "prelu add in place";
         }
       }
+    }
+  }
+}
+
+// The islands' edges and the normalisation of every variant equal s8_quantize /
+// s8_dequantize (ties, saturation, infinities, NaN), on dense tensors (the flat loop) and on
+// views with a wider pixel stride, with the rows split.
+TEST(S8PointwiseVariants, QuantizeDequantizeNormalizeExact) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> d(-300.0f, 300.0f);
+  std::uniform_int_distribution<int> qd(-128, 127);
+  const float special[] = {0.5f,
+                           -0.5f,
+                           2.5f,
+                           -2.5f,
+                           127.5f,
+                           -128.5f,
+                           1e30f,
+                           -1e30f,
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           std::numeric_limits<float>::quiet_NaN()};
+  for (const S8PointwiseKernels& k : s8_pointwise_variants()) {
+    for (int c : {1, 3, 4, 16, 19}) {
+      for (int stride_mul : {1, 2}) {
+        SCOPED_TRACE(std::string(k.isa) + ", " + std::to_string(c) + " channels, stride x" +
+                     std::to_string(stride_mul));
+        const int h = 4, w = 21;
+        const std::size_t stride = static_cast<std::size_t>(c) * stride_mul;
+        std::vector<float> f(static_cast<std::size_t>(h) * w * stride);
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          f[i] = i % 7 == 0 ? special[(i / 7) % 11] : d(rng);
+        }
+        std::vector<std::int8_t> q(f.size());
+        for (auto& v : q) v = static_cast<std::int8_t>(qd(rng));
+        const F32View fv{f.data(), h, w, c, stride};
+        const S8View qv{q.data(), h, w, c, stride};
+        for (const float scale : {0.037f, 1.0f}) {
+          std::vector<std::int8_t> q1 = q, q2 = q;
+          const S8View o1{q1.data(), h, w, c, stride}, o2{q2.data(), h, w, c, stride};
+          s8_quantize_f32__scalar(fv, scale, -7, o1, 0, h);
+          k.quantize(fv, scale, -7, o2, 0, 1);
+          k.quantize(fv, scale, -7, o2, 1, h);
+          EXPECT_EQ(q1, q2) << "quantize";
+          std::vector<float> f1 = f, f2 = f;
+          const F32View g1{f1.data(), h, w, c, stride}, g2{f2.data(), h, w, c, stride};
+          s8_dequantize_f32__scalar(qv, scale, 11, g1, 0, h);
+          k.dequantize(qv, scale, 11, g2, 0, h);
+          // Bytes, not floats: NaN never equals itself.
+          EXPECT_EQ(0, std::memcmp(f1.data(), f2.data(), f1.size() * sizeof(float)))
+              << "dequantize";
+        }
+      }
+    }
+    // Normalisation: an RGB image with a row stride, rows split.
+    SCOPED_TRACE(k.isa);
+    const int h = 3, w = 37;
+    std::vector<float> rgb(static_cast<std::size_t>(h) * (w * 3 + 2));
+    for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = (i % 5 == 0) ? special[i % 11] : d(rng);
+    const float mean[3] = {0.485f, 0.456f, 0.406f};
+    const float stdv[3] = {0.229f, 0.224f, 0.225f};
+    S8Tensor n1(h, w, 3), n2(h, w, 3);
+    s8_normalize_rgb__scalar(rgb.data(), w * 3 + 2, mean, stdv, 0.019f, -5, n1.view, 0, h);
+    k.normalize(rgb.data(), w * 3 + 2, mean, stdv, 0.019f, -5, n2.view, 0, 2);
+    k.normalize(rgb.data(), w * 3 + 2, mean, stdv, 0.019f, -5, n2.view, 2, h);
+    EXPECT_EQ(n1.data, n2.data);
+    for (std::size_t i = 0; i < n1.data.size(); ++i) {
+      const std::size_t y = i / (3 * w), xc = i % (3 * w);
+      ASSERT_EQ(n1.data[i],
+                s8_quantize((rgb[y * (w * 3 + 2) + xc] - mean[xc % 3]) / stdv[xc % 3], 0.019f, -5));
     }
   }
 }

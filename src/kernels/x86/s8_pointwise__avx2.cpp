@@ -23,4 +23,18 @@ void s8_prelu_add__avx2(const S8View& a, const S8View& b, const S8View& out,
   body_prelu_add_rows(a, b, out, p, rb, re);
 }
 
+void s8_quantize__avx2(const F32View& in, float scale, std::int32_t zero_point, const S8View& out,
+                       int rb, int re) {
+  body_quantize_rows(in, scale, zero_point, out, rb, re);
+}
+void s8_dequantize__avx2(const S8View& in, float scale, std::int32_t zero_point, const F32View& out,
+                         int rb, int re) {
+  body_dequantize_rows(in, scale, zero_point, out, rb, re);
+}
+void s8_normalize__avx2(const float* rgb, std::size_t rgb_row_stride, const float mean[3],
+                        const float std[3], float scale, std::int32_t zero_point, const S8View& out,
+                        int rb, int re) {
+  body_normalize_rows(rgb, rgb_row_stride, mean, std, scale, zero_point, out, rb, re);
+}
+
 }  // namespace panonav::kernels

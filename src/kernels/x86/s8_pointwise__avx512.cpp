@@ -230,4 +230,87 @@ void s8_prelu_add__avx512(const S8View& a, const S8View& b, const S8View& out,
   }
 }
 
+namespace {
+
+// body_quantize on 16 lanes, step for step (GCC 12 leaves the body's loop scalar): the same
+// IEEE division, NaN to 0 (and to the zero point at the end), the clamp to +-1024 where every
+// result already saturates, truncation and the exact fraction, ties away from zero.
+inline __m128i quantize16(__m512 x, __m512 scale, __m512i zp) {
+  __m512 d = _mm512_div_ps(x, scale);
+  const __mmask16 nan = _mm512_cmp_ps_mask(d, d, _CMP_UNORD_Q);
+  d = _mm512_mask_mov_ps(d, nan, _mm512_setzero_ps());
+  d = _mm512_min_ps(_mm512_max_ps(d, _mm512_set1_ps(-1024.0f)), _mm512_set1_ps(1024.0f));
+  __m512i i = _mm512_cvttps_epi32(d);
+  const __m512 frac = _mm512_sub_ps(d, _mm512_cvtepi32_ps(i));
+  const __m512i one = _mm512_set1_epi32(1);
+  i = _mm512_mask_add_epi32(i, _mm512_cmp_ps_mask(frac, _mm512_set1_ps(0.5f), _CMP_GE_OQ), i, one);
+  i = _mm512_mask_sub_epi32(i, _mm512_cmp_ps_mask(frac, _mm512_set1_ps(-0.5f), _CMP_LE_OQ), i, one);
+  __m512i q = _mm512_add_epi32(i, zp);
+  q = _mm512_min_epi32(_mm512_max_epi32(q, _mm512_set1_epi32(-128)), _mm512_set1_epi32(127));
+  q = _mm512_mask_mov_epi32(q, nan, zp);
+  return _mm512_cvtepi32_epi8(q);
+}
+
+}  // namespace
+
+void s8_quantize__avx512(const F32View& in, float scale, std::int32_t zero_point, const S8View& out,
+                         int rb, int re) {
+  const __m512 vs = _mm512_set1_ps(scale);
+  const __m512i zp = _mm512_set1_epi32(zero_point);
+  const int c = out.c;
+  const bool dense = in.pixel_stride == std::size_t(c) && out.pixel_stride == std::size_t(c);
+  auto run = [&](const float* i, std::int8_t* o, int n) {
+    for (int k = 0; k < n; k += 16) {
+      const __mmask16 m = block_mask(n, k);
+      _mm_mask_storeu_epi8(o + k, m, quantize16(_mm512_maskz_loadu_ps(m, i + k), vs, zp));
+    }
+  };
+  for (int y = rb; y < re; ++y) {
+    if (dense) {
+      run(in.at(y, 0), out.at(y, 0), out.w * c);
+      continue;
+    }
+    for (int x = 0; x < out.w; ++x) run(in.at(y, x), out.at(y, x), c);
+  }
+}
+
+void s8_dequantize__avx512(const S8View& in, float scale, std::int32_t zero_point,
+                           const F32View& out, int rb, int re) {
+  body_dequantize_rows(in, scale, zero_point, out, rb, re);
+}
+// (rgb - mean[c]) / std[c] on the interleaved rows: 48 floats (16 pixels) share one channel
+// pattern, held in three vectors; the same subtraction and division as the reference.
+void s8_normalize__avx512(const float* rgb, std::size_t rgb_row_stride, const float mean[3],
+                          const float std[3], float scale, std::int32_t zero_point,
+                          const S8View& out, int rb, int re) {
+  if (out.pixel_stride != 3) {
+    body_normalize_rows(rgb, rgb_row_stride, mean, std, scale, zero_point, out, rb, re);
+    return;
+  }
+  float m48[48], s48[48];
+  for (int j = 0; j < 48; ++j) {
+    m48[j] = mean[j % 3];
+    s48[j] = std[j % 3];
+  }
+  __m512 vm[3], vsd[3];
+  for (int j = 0; j < 3; ++j) {
+    vm[j] = _mm512_loadu_ps(m48 + 16 * j);
+    vsd[j] = _mm512_loadu_ps(s48 + 16 * j);
+  }
+  const __m512 vs = _mm512_set1_ps(scale);
+  const __m512i zp = _mm512_set1_epi32(zero_point);
+  const int n = 3 * out.w;
+  for (int y = rb; y < re; ++y) {
+    const float* row = rgb + static_cast<std::size_t>(y) * rgb_row_stride;
+    std::int8_t* o = out.at(y, 0);
+    for (int k = 0; k < n; k += 16) {
+      const __mmask16 m = block_mask(n, k);
+      const int j = (k / 16) % 3;
+      const __m512 v =
+          _mm512_div_ps(_mm512_sub_ps(_mm512_maskz_loadu_ps(m, row + k), vm[j]), vsd[j]);
+      _mm_mask_storeu_epi8(o + k, m, quantize16(v, vs, zp));
+    }
+  }
+}
+
 }  // namespace panonav::kernels
