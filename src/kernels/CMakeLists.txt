@@ -41,7 +41,10 @@ if(PANONAV_ARCH_X86)
     COMPILE_OPTIONS "-mavx2")
   # Integer-only loops (s8_pointwise_body.hpp); no float is computed in these files, and
   # contraction is off so that it stays so whatever the flags imply.
-  list(APPEND panonav_kernels_sources x86/s8_pointwise__avx2.cpp x86/s8_pointwise__avx512.cpp)
+  list(APPEND panonav_kernels_sources x86/s8_pointwise__avx2.cpp x86/s8_pointwise__avx512.cpp
+       x86/f32_resize_sum__avx512.cpp)
+  set_source_files_properties(x86/f32_resize_sum__avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx2;-ffp-contract=off")
   set_source_files_properties(x86/s8_pointwise__avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
   set_source_files_properties(x86/s8_pointwise__avx512.cpp PROPERTIES

@@ -39,6 +39,23 @@ struct ResizeParams {
 void f32_resize_bilinear__scalar(const F32View& in, const F32View& out, const ResizeParams& p,
                                  int row_begin, int row_end);
 
+inline constexpr std::size_t kF32ResizeSumMaxInputs = 16;
+// out = sum_i scales[i] * resize(in[i]) with align-corners taps, n <= 16 inputs: the same bits
+// as f32_resize_bilinear__scalar into out for input 0 and accumulating for the others, in one
+// pass over the output (the heads' sums of upsampled mediators).
+void f32_resize_sum__scalar(const F32View* in, const float* scales, int n, const F32View& out,
+                            int row_begin, int row_end);
+using F32ResizeSumFn = void (*)(const F32View* in, const float* scales, int n, const F32View& out,
+                                int row_begin, int row_end);
+// The build of it for `isa` (x86-64 AVX-512 where this CPU runs it; else the portable one),
+// identified by name for tests; f32_resize_sum_variants() lists every one this CPU can run.
+struct F32ResizeSumKernel {
+  const char* isa;
+  F32ResizeSumFn fn;
+};
+const F32ResizeSumKernel& f32_resize_sum_kernel(bool avx512);
+int f32_resize_sum_variants(const F32ResizeSumKernel** out);
+
 // 3x3 max pooling, stride 2, padding 1 (padding never wins), as torch's MaxPool2d(3, 2, 1).
 void f32_maxpool3x3s2p1__scalar(const F32View& in, const F32View& out, int row_begin, int row_end);
 

@@ -341,15 +341,25 @@ void Engine::Impl::run_op(const Op& op, const float* rgb, std::size_t row_stride
   }
   if (op.kind == OpKind::kResizeSum) {  // fp32: the fused graph's accumulating resizes
     const kernels::F32View out = view(op.out);
-    for (std::size_t i = 0; i < op.inputs.size(); ++i) {
-      const kernels::F32View in = view(op.inputs[i]);
-      kernels::ResizeParams p;
-      p.mode = kernels::ResizeMode::kAlignCorners;
-      p.accumulate = i > 0;
-      p.input_scale = op.alphas[i];
-      for_rows(out.h,
-               [&](int b, int e) { kernels::f32_resize_bilinear__scalar(in, out, p, b, e); });
+    if (op.inputs.size() > kernels::kF32ResizeSumMaxInputs) {
+      for (std::size_t i = 0; i < op.inputs.size(); ++i) {
+        const kernels::F32View in = view(op.inputs[i]);
+        kernels::ResizeParams p;
+        p.mode = kernels::ResizeMode::kAlignCorners;
+        p.accumulate = i > 0;
+        p.input_scale = op.alphas[i];
+        for_rows(out.h,
+                 [&](int b, int e) { kernels::f32_resize_bilinear__scalar(in, out, p, b, e); });
+      }
+      return;
     }
+    kernels::F32View ins[kernels::kF32ResizeSumMaxInputs];
+    for (std::size_t i = 0; i < op.inputs.size(); ++i) ins[i] = view(op.inputs[i]);
+    const int n = static_cast<int>(op.inputs.size());
+    // One pass over the output for all inputs (same bits as one accumulating pass each).
+    const kernels::F32ResizeSumFn fn =
+        kernels::f32_resize_sum_kernel(isa == kernels::Isa::kAvx512).fn;
+    for_rows(out.h, [&](int b, int e) { fn(ins, op.alphas.data(), n, out, b, e); });
     return;
   }
   switch (op.kind) {

@@ -10,6 +10,7 @@ panonav_add_test(kernels_test
   s8_qsim_fixture_test.cpp
   s8_requant_test.cpp
   s8_pointwise_test.cpp
+  f32_resize_sum_test.cpp
   LINK panonav_kernels panonav_base)
 
 # Its own binary: kernels_test replaces operator new for the fp32 allocation test.

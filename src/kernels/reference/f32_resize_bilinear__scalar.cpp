@@ -1,54 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "kernels/f32_resize_body.hpp"
 #include "kernels/pointwise.hpp"
 
 namespace panonav::kernels {
 namespace {
-
-struct Tap {
-  int i0, i1;
-  float l0, l1;
-};
-
-// One axis of torch's bilinear coordinate rule (UpSampleKernel's compute_source_index and
-// its neighbour/lambda choice), in float as torch computes it for float tensors.
-Tap source_tap(int dst, int in_size, int out_size, const ResizeParams& p) {
-  float src;
-  if (p.mode == ResizeMode::kAlignCorners) {
-    const float scale =
-        out_size > 1 ? static_cast<float>(in_size - 1) / static_cast<float>(out_size - 1) : 0.0f;
-    src = scale * static_cast<float>(dst);
-  } else {
-    const float scale = static_cast<float>(1.0 / static_cast<double>(p.scale_factor));
-    src = scale * (static_cast<float>(dst) + 0.5f) - 0.5f;
-    if (src < 0.0f) src = 0.0f;
-  }
-  Tap t;
-  t.i0 = static_cast<int>(src);
-  if (t.i0 > in_size - 1) t.i0 = in_size - 1;
-  t.i1 = t.i0 + (t.i0 < in_size - 1 ? 1 : 0);
-  t.l1 = src - static_cast<float>(t.i0);
-  t.l0 = 1.0f - t.l1;
-  return t;
-}
-
-// The channel loop with the epilogue's choices hoisted out, so each variant is a straight
-// vectorisable loop: the full-resolution head resizes move hundreds of MB per frame.
-template <bool kAccumulate, bool kResidual>
-void blend_channels(int c, const float* __restrict v00, const float* __restrict v01,
-                    const float* __restrict v10, const float* __restrict v11, Tap ty, Tap tx,
-                    float scale, const float* __restrict r, float rscale, float* __restrict o) {
-  for (int k = 0; k < c; ++k) {
-    const float v =
-        ty.l0 * (tx.l0 * v00[k] + tx.l1 * v01[k]) + ty.l1 * (tx.l0 * v10[k] + tx.l1 * v11[k]);
-    float acc = scale * v;
-    if constexpr (kResidual) acc += rscale * r[k];
-    if constexpr (kAccumulate) {
-      o[k] = o[k] + acc;
-    } else {
-      o[k] = acc;
-    }
-  }
-}
 
 template <bool kAccumulate, bool kResidual>
 void resize_rows(const F32View& in, const F32View& out, const ResizeParams& p, int row_begin,
@@ -83,6 +38,45 @@ void f32_resize_bilinear__scalar(const F32View& in, const F32View& out, const Re
     res ? resize_rows<false, true>(in, out, p, row_begin, row_end)
         : resize_rows<false, false>(in, out, p, row_begin, row_end);
   }
+}
+
+void f32_resize_sum__scalar(const F32View* in, const float* scales, int n, const F32View& out,
+                            int row_begin, int row_end) {
+  body_resize_sum_rows(in, scales, n, out, row_begin, row_end);
+}
+
+#if defined(__x86_64__)
+void f32_resize_sum__avx512(const F32View* in, const float* scales, int n, const F32View& out,
+                            int row_begin, int row_end);
+#endif
+
+namespace {
+
+const F32ResizeSumKernel kResizeSumVariants[] = {
+    {"scalar", f32_resize_sum__scalar},
+#if defined(__x86_64__)
+    {"avx512", f32_resize_sum__avx512},
+#endif
+};
+
+bool avx512_usable() {
+#if defined(__x86_64__)
+  static const bool ok = __builtin_cpu_supports("avx512f");
+  return ok;
+#else
+  return false;
+#endif
+}
+
+}  // namespace
+
+const F32ResizeSumKernel& f32_resize_sum_kernel(bool avx512) {
+  return avx512 && avx512_usable() ? kResizeSumVariants[1] : kResizeSumVariants[0];
+}
+
+int f32_resize_sum_variants(const F32ResizeSumKernel** out) {
+  *out = kResizeSumVariants;
+  return avx512_usable() ? 2 : 1;
 }
 
 }  // namespace panonav::kernels
