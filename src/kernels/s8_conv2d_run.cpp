@@ -15,32 +15,64 @@
 namespace panonav::kernels {
 namespace {
 
-// Source row/column of padded coordinate i, or -1 for zero padding (as the reference).
+// Source row/column of padded coordinate i, or -1 for zero padding (as the reference). The
+// wrap of circular padding is one add or subtract for the usual case of a pad below the size;
+// the division only for wider ones.
 inline int source_index(int i, int n, Padding padding) {
   if (i >= 0 && i < n) return i;
   if (padding == Padding::kZero) return -1;
+  if (i < 0 && i >= -n) return i + n;
+  if (i >= n && i < 2 * n) return i - n;
   const int r = i % n;
   return r < 0 ? r + n : r;
 }
 
+// Tap offsets from a pixel's top-left input pixel, for windows wholly inside the input: the
+// table entries of such a pixel are then one add each, with no padding test (most pixels of
+// a frame; the thin layers spend more time here than in the micro-kernel).
+constexpr std::size_t kMaxFastTaps = 64;
+struct TapOffsets {
+  bool usable = false;
+  std::size_t off[kMaxFastTaps];
+};
+
+void tap_offsets(const Conv2dShape& s, std::size_t in_stride, TapOffsets* t) {
+  const std::size_t taps = static_cast<std::size_t>(s.kh) * s.kw;
+  t->usable = taps <= kMaxFastTaps;
+  if (!t->usable) return;
+  for (int ky = 0; ky < s.kh; ++ky) {
+    for (int kx = 0; kx < s.kw; ++kx) {
+      t->off[static_cast<std::size_t>(ky) * s.kw + kx] =
+          (static_cast<std::size_t>(ky) * s.in_w + static_cast<std::size_t>(kx)) * in_stride;
+    }
+  }
+}
+
 void build_tile_table(const Conv2dShape& s, const std::int8_t* in, std::size_t in_stride,
-                      const std::int8_t* pad, std::size_t p0, std::size_t m,
+                      const std::int8_t* pad, const TapOffsets& to, std::size_t p0, std::size_t m,
                       const std::int8_t** a) {
   int oy = static_cast<int>(p0 / static_cast<std::size_t>(s.out_w));
   int ox = static_cast<int>(p0 % static_cast<std::size_t>(s.out_w));
+  const std::size_t taps = static_cast<std::size_t>(s.kh) * s.kw;
   for (std::size_t i = 0; i < m; ++i) {
     const int iy0 = oy * s.stride - s.pad;
     const int ix0 = ox * s.stride - s.pad;
-    for (int ky = 0; ky < s.kh; ++ky) {
-      const int iy = source_index(iy0 + ky, s.in_h, s.padding);
-      for (int kx = 0; kx < s.kw; ++kx) {
-        const int ix = source_index(ix0 + kx, s.in_w, s.padding);
-        const std::size_t t = static_cast<std::size_t>(ky) * s.kw + kx;
-        a[t * m + i] =
-            iy < 0 || ix < 0
-                ? pad
-                : in + (static_cast<std::size_t>(iy) * s.in_w + static_cast<std::size_t>(ix)) *
-                           in_stride;
+    if (to.usable && iy0 >= 0 && iy0 + s.kh <= s.in_h && ix0 >= 0 && ix0 + s.kw <= s.in_w) {
+      const std::int8_t* base =
+          in + (static_cast<std::size_t>(iy0) * s.in_w + static_cast<std::size_t>(ix0)) * in_stride;
+      for (std::size_t t = 0; t < taps; ++t) a[t * m + i] = base + to.off[t];
+    } else {
+      for (int ky = 0; ky < s.kh; ++ky) {
+        const int iy = source_index(iy0 + ky, s.in_h, s.padding);
+        for (int kx = 0; kx < s.kw; ++kx) {
+          const int ix = source_index(ix0 + kx, s.in_w, s.padding);
+          const std::size_t t = static_cast<std::size_t>(ky) * s.kw + kx;
+          a[t * m + i] =
+              iy < 0 || ix < 0
+                  ? pad
+                  : in + (static_cast<std::size_t>(iy) * s.in_w + static_cast<std::size_t>(ix)) *
+                             in_stride;
+        }
       }
     }
     if (++ox == s.out_w) {
@@ -80,12 +112,14 @@ void s8_conv2d_run(const PackedS8Conv2d& packed, const S8Conv2dArgs& args,
   p.qmin = packed.qmin;
   p.qmax = packed.qmax;
   const std::size_t block_bytes = taps * p.w_tap_stride;
+  TapOffsets to;
+  tap_offsets(s, args.in_pixel_stride, &to);
 
   for (int t = t_begin; t < t_end; ++t) {
     const std::size_t p0 = static_cast<std::size_t>(t) * k.mr;
     const std::size_t m =
         pixels - p0 < static_cast<std::size_t>(k.mr) ? pixels - p0 : static_cast<std::size_t>(k.mr);
-    build_tile_table(s, args.in, args.in_pixel_stride, packed.pad, p0, m, a);
+    build_tile_table(s, args.in, args.in_pixel_stride, packed.pad, to, p0, m, a);
     p.m = m;
     for (int b = b_begin; b < b_end; ++b) {
       const std::size_t co = static_cast<std::size_t>(b) * k.nr;
