@@ -129,6 +129,8 @@ using S8DequantizeFn = void (*)(const S8View& in, float scale, std::int32_t zero
 using S8NormalizeFn = void (*)(const float* rgb, std::size_t rgb_row_stride, const float mean[3],
                                const float std[3], float scale, std::int32_t zero_point,
                                const S8View& out, int row_begin, int row_end);
+using S8MaxPoolFn = void (*)(const S8View& in, const S8View& out, int row_begin, int row_end);
+using S8ArgmaxFn = void (*)(const S8View& in, std::uint8_t* labels, int row_begin, int row_end);
 struct S8PointwiseKernels {
   const char* isa;
   S8ResizeFn resize;
@@ -138,6 +140,8 @@ struct S8PointwiseKernels {
   S8QuantizeFn quantize;
   S8DequantizeFn dequantize;
   S8NormalizeFn normalize;
+  S8MaxPoolFn maxpool;
+  S8ArgmaxFn argmax;
 };
 // The variant for `isa` (kScalar, kAvx2, kAvx512 on x86-64; others get the portable one).
 const S8PointwiseKernels& s8_pointwise_kernels(Isa isa);

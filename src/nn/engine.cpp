@@ -193,7 +193,7 @@ void Engine::Impl::run_s8_op(const Op& op, const float* rgb, std::size_t row_str
       break;
     case OpKind::kMaxPool: {
       const kernels::S8View in = s8view(op.in), out = s8view(op.out);
-      for_rows(out.h, [&](int b, int e) { kernels::s8_maxpool3x3s2p1__scalar(in, out, b, e); });
+      for_rows(out.h, [&](int b, int e) { s8pw->maxpool(in, out, b, e); });
       break;
     }
     case OpKind::kResize: {
@@ -246,7 +246,7 @@ void Engine::Impl::run_s8_op(const Op& op, const float* rgb, std::size_t row_str
     case OpKind::kArgmax: {
       const kernels::S8View in = s8view(op.in);
       auto* labels = reinterpret_cast<std::uint8_t*>(arena + desc(op.out).offset);
-      for_rows(in.h, [&](int b, int e) { kernels::s8_argmax_u8__scalar(in, labels, b, e); });
+      for_rows(in.h, [&](int b, int e) { s8pw->argmax(in, labels, b, e); });
       break;
     }
     default:

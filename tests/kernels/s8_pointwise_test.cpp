@@ -538,6 +538,36 @@ TEST(S8PointwiseVariants, QuantizeDequantizeNormalizeExact) {
   }
 }
 
+// Max pooling and the first-maximum argmax of every variant: odd and even input sizes (the
+// padded border), channel counts up to and past one vector, and few distinct values, so that
+// ties (including all -128 and all 127) are common.
+TEST(S8PointwiseVariants, MaxPoolAndArgmax) {
+  std::mt19937 rng(12);
+  const std::int8_t values[] = {-128, -127, 0, 126, 127};
+  std::uniform_int_distribution<int> pick(0, 4);
+  for (const S8PointwiseKernels& k : s8_pointwise_variants()) {
+    for (int c : {1, 3, 14, 16, 17, 37}) {
+      for (int hw : {7, 8}) {
+        SCOPED_TRACE(std::string(k.isa) + ", " + std::to_string(c) + " channels, " +
+                     std::to_string(hw));
+        S8Tensor in(hw, hw + 3, c);
+        for (auto& v : in.data) v = values[pick(rng)];
+        const int oh = (hw + 1) / 2, ow = (hw + 3 + 1) / 2;
+        S8Tensor p1(oh, ow, c), p2(oh, ow, c);
+        s8_maxpool3x3s2p1__scalar(in.view, p1.view, 0, oh);
+        k.maxpool(in.view, p2.view, 0, 2);
+        k.maxpool(in.view, p2.view, 2, oh);
+        EXPECT_EQ(p1.data, p2.data) << "maxpool";
+        std::vector<std::uint8_t> l1(static_cast<std::size_t>(hw) * (hw + 3)), l2(l1.size(), 99);
+        s8_argmax_u8__scalar(in.view, l1.data(), 0, hw);
+        k.argmax(in.view, l2.data(), 0, 3);
+        k.argmax(in.view, l2.data(), 3, hw);
+        EXPECT_EQ(l1, l2) << "argmax";
+      }
+    }
+  }
+}
+
 // Exact ties, which random scales never produce: equal scales make the multiplier a power of
 // two, and align-corners taps of 3 -> 9 and 5 -> 17 are quarters, so many sums end in exactly
 // one half, negative ones too; the variants must round them away from zero as the reference.

@@ -27,6 +27,8 @@ void s8_quantize__avx2(const F32View&, float, std::int32_t, const S8View&, int, 
 void s8_dequantize__avx2(const S8View&, float, std::int32_t, const F32View&, int, int);
 void s8_normalize__avx2(const float*, std::size_t, const float*, const float*, float, std::int32_t,
                         const S8View&, int, int);
+void s8_maxpool__avx512(const S8View&, const S8View&, int, int);
+void s8_argmax__avx512(const S8View&, std::uint8_t*, int, int);
 void s8_quantize__avx512(const F32View&, float, std::int32_t, const S8View&, int, int);
 void s8_dequantize__avx512(const S8View&, float, std::int32_t, const F32View&, int, int);
 void s8_normalize__avx512(const float*, std::size_t, const float*, const float*, float,
@@ -55,12 +57,15 @@ void prelu_add_portable(const S8View& a, const S8View& b, const S8View& out,
 
 const S8PointwiseKernels kVariants[] = {
     {"scalar", resize_portable, resize_sum_portable, add_portable, prelu_add_portable,
-     s8_quantize_f32__scalar, s8_dequantize_f32__scalar, s8_normalize_rgb__scalar},
+     s8_quantize_f32__scalar, s8_dequantize_f32__scalar, s8_normalize_rgb__scalar,
+     s8_maxpool3x3s2p1__scalar, s8_argmax_u8__scalar},
 #if defined(__x86_64__)
     {"avx2", s8_resize__avx2, s8_resize_sum__avx2, s8_add__avx2, s8_prelu_add__avx2,
-     s8_quantize__avx2, s8_dequantize__avx2, s8_normalize__avx2},
+     s8_quantize__avx2, s8_dequantize__avx2, s8_normalize__avx2, s8_maxpool3x3s2p1__scalar,
+     s8_argmax_u8__scalar},
     {"avx512", s8_resize__avx512, s8_resize_sum__avx512, s8_add__avx512, s8_prelu_add__avx512,
-     s8_quantize__avx512, s8_dequantize__avx512, s8_normalize__avx512},
+     s8_quantize__avx512, s8_dequantize__avx512, s8_normalize__avx512, s8_maxpool__avx512,
+     s8_argmax__avx512},
 #endif
 };
 

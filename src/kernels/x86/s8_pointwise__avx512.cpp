@@ -313,4 +313,51 @@ void s8_normalize__avx512(const float* rgb, std::size_t rgb_row_stride, const fl
   }
 }
 
+// 3x3 / 2 max pooling, 16 channels a vector; taps outside the input are skipped as in the
+// reference (padding never wins), and max is exact, so the same bytes.
+void s8_maxpool__avx512(const S8View& in, const S8View& out, int rb, int re) {
+  const int c = out.c;
+  for (int y = rb; y < re; ++y) {
+    const int iy0 = 2 * y - 1;
+    for (int x = 0; x < out.w; ++x) {
+      const int ix0 = 2 * x - 1;
+      std::int8_t* o = out.at(y, x);
+      for (int c0 = 0; c0 < c; c0 += 16) {
+        const __mmask16 m = block_mask(c, c0);
+        __m128i v = _mm_set1_epi8(-128);
+        for (int iy = iy0 < 0 ? 0 : iy0; iy <= iy0 + 2 && iy < in.h; ++iy) {
+          for (int ix = ix0 < 0 ? 0 : ix0; ix <= ix0 + 2 && ix < in.w; ++ix) {
+            v = _mm_max_epi8(v, _mm_maskz_loadu_epi8(m, in.at(iy, ix) + c0));
+          }
+        }
+        _mm_mask_storeu_epi8(o + c0, m, v);
+      }
+    }
+  }
+}
+
+// The first maximum over at most 16 channels: the maximum spread to every byte by a butterfly
+// of max steps, then the lowest set bit of the equality mask. Lanes past the channels read as
+// -128, which never comes before a real maximum. Wider tensors take the reference.
+void s8_argmax__avx512(const S8View& in, std::uint8_t* labels, int rb, int re) {
+  if (in.c > 16 || in.c < 1) {
+    s8_argmax_u8__scalar(in, labels, rb, re);
+    return;
+  }
+  const __mmask16 m = block_mask(in.c, 0);
+  const __m128i floor = _mm_set1_epi8(-128);
+  for (int y = rb; y < re; ++y) {
+    std::uint8_t* l = labels + static_cast<std::size_t>(y) * static_cast<std::size_t>(in.w);
+    for (int x = 0; x < in.w; ++x) {
+      const __m128i v = _mm_mask_loadu_epi8(floor, m, in.at(y, x));
+      __m128i t = _mm_max_epi8(v, _mm_shuffle_epi32(v, 0x4E));
+      t = _mm_max_epi8(t, _mm_shuffle_epi32(t, 0xB1));
+      t = _mm_max_epi8(t, _mm_shufflehi_epi16(_mm_shufflelo_epi16(t, 0xB1), 0xB1));
+      t = _mm_max_epi8(t, _mm_or_si128(_mm_slli_epi16(t, 8), _mm_srli_epi16(t, 8)));
+      const unsigned eq = _mm_mask_cmpeq_epi8_mask(m, v, t);
+      l[x] = static_cast<std::uint8_t>(__builtin_ctz(eq));
+    }
+  }
+}
+
 }  // namespace panonav::kernels
