@@ -154,6 +154,12 @@ bool s8_conv2d_ukernel_usable(const S8Conv2dUkernel& k) {
 }
 
 const S8Conv2dUkernel* s8_conv2d_choose(const Conv2dShape& shape, Isa isa) {
+  // Narrow outputs (at most 16 channels, one vector): costs within 1 % count as equal and the
+  // tile with more pixels wins, since it amortises the per-tile work (indirection table,
+  // weight loads) better than the few padded pixels that decide the cost otherwise (measured
+  // on the demo's 4- and 16-channel full-resolution layers: 14x16 over 8x32, 5-8 % of the
+  // int8 convolution time). Wider layers keep the strict comparison.
+  const bool narrow = shape.cout <= 16;
   auto best_of = [&](Isa want, bool with_extension) -> const S8Conv2dUkernel* {
     const S8Conv2dUkernel* best = nullptr;
     double best_cost = 0;
@@ -163,7 +169,8 @@ const S8Conv2dUkernel* s8_conv2d_choose(const Conv2dShape& shape, Isa isa) {
         continue;
       }
       const double cost = ukernel_cost(shape, k);
-      if (best == nullptr || cost < best_cost) {
+      const bool near = narrow && cost <= best_cost * 1.01 && cost >= best_cost * 0.99;
+      if (best == nullptr || (near ? k.mr > best->mr : cost < best_cost)) {
         best = &k;
         best_cost = cost;
       }

@@ -218,6 +218,25 @@ TEST(S8Conv2d, UsableKernelsIncludeThePortableOne) {
   EXPECT_TRUE(scalar);
 }
 
+// A narrow full-resolution layer (4 or 16 output channels, one vector in every tile): the tile
+// with more pixels is taken when the costs differ only by a few padded pixels (256 x 512 =
+// 131072 pixels: 8-pixel tiles pad none, 14-pixel tiles 6).
+TEST(S8Conv2d, NarrowLayersTakeTheTileWithMorePixels) {
+  for (int cout : {4, 16}) {
+    const Conv2dShape s = s8_shape(256, 512, 4, cout, 3, 1, 1, Padding::kCircular);
+    for (Isa isa : usable_isas()) {
+      const S8Conv2dUkernel* k = s8_conv2d_choose(s, isa);
+      ASSERT_NE(k, nullptr);
+      for (const S8Conv2dUkernel& other : s8_conv2d_ukernels()) {
+        if (other.isa == k->isa && other.extension == k->extension && other.nr >= cout &&
+            s8_conv2d_ukernel_usable(other)) {
+          EXPECT_GE(k->mr, other.mr) << k->name << " chosen over " << other.name;
+        }
+      }
+    }
+  }
+}
+
 TEST(S8Conv2d, ChooseFollowsTheIsaAndNeverFails) {
   const Conv2dShape s = s8_shape(8, 8, 64, 64, 3, 1, 1, Padding::kZero);
   for (Isa isa : usable_isas()) {
