@@ -71,6 +71,20 @@ void resize_sum_rows(const S8View* in, const S8View& out, int n, const std::int3
   __m512i mult[kS8ResizeSumMaxInputs];
   for (int i = 0; i < n; ++i) mult[i] = _mm512_set1_epi64(multiplier[i]);
   const int c = out.c;
+  // An input at the output's size has identity taps (source = destination, weights 2048 and
+  // 0 on both axes): its tap sum is 2^22 q, so its product is (m q) << 22, exactly, from one
+  // load instead of four (the heads' full-resolution mediator).
+  bool identity[kS8ResizeSumMaxInputs];
+  for (int i = 0; i < n; ++i) {
+    bool id = true;
+    for (int x = 0; x < out.w && id; ++x) {
+      id = xt[i][x].i0 == x && xt[i][x].w0 == 2048 && xt[i][x].w1 == 0;
+    }
+    for (int y = 0; y < out.h && id; ++y) {
+      id = yt[i][y].i0 == y && yt[i][y].w0 == 2048 && yt[i][y].w1 == 0;
+    }
+    identity[i] = id;
+  }
   for (int y = rb; y < re; ++y) {
     const std::int8_t* row0[kS8ResizeSumMaxInputs];
     const std::int8_t* row1[kS8ResizeSumMaxInputs];
@@ -88,6 +102,15 @@ void resize_sum_rows(const S8View* in, const S8View& out, int n, const std::int3
         const __mmask16 m = block_mask(c, c0);
         __m512i even = base, odd = base;
         for (int i = 0; i < n; ++i) {
+          if (identity[i]) {
+            const __m512i q = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(
+                m, row0[i] + static_cast<std::size_t>(x) * in[i].pixel_stride + c0));
+            const int kQ22 = 2 * kS8ResizeWeightBits;
+            even = _mm512_add_epi64(even, _mm512_slli_epi64(_mm512_mul_epi32(q, mult[i]), kQ22));
+            odd = _mm512_add_epi64(
+                odd, _mm512_slli_epi64(_mm512_mul_epi32(_mm512_srli_epi64(q, 32), mult[i]), kQ22));
+            continue;
+          }
           const S8ResizeTap tx = xt[i][x];
           const std::size_t s = in[i].pixel_stride;
           const std::size_t x0 = static_cast<std::size_t>(tx.i0) * s + c0;
