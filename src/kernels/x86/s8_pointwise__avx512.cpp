@@ -98,31 +98,45 @@ void resize_sum_rows(const S8View* in, const S8View& out, int n, const std::int3
     }
     for (int x = 0; x < out.w; ++x) {
       std::int8_t* o = out.at(y, x);
+      // The pixel's tap pointers and weights, once for all its channel blocks (the published
+      // heads have 8 blocks of 16).
+      const std::int8_t* q[kS8ResizeSumMaxInputs][4];
+      __m512i w[kS8ResizeSumMaxInputs][4];
+      for (int i = 0; i < n; ++i) {
+        const std::size_t s = in[i].pixel_stride;
+        if (identity[i]) {
+          q[i][0] = row0[i] + static_cast<std::size_t>(x) * s;
+          continue;
+        }
+        const S8ResizeTap tx = xt[i][x];
+        const std::size_t x0 = static_cast<std::size_t>(tx.i0) * s;
+        const std::size_t x1 = static_cast<std::size_t>(tx.i1) * s;
+        q[i][0] = row0[i] + x0;
+        q[i][1] = row0[i] + x1;
+        q[i][2] = row1[i] + x0;
+        q[i][3] = row1[i] + x1;
+        w[i][0] = _mm512_set1_epi32(wy0[i] * tx.w0);
+        w[i][1] = _mm512_set1_epi32(wy0[i] * tx.w1);
+        w[i][2] = _mm512_set1_epi32(wy1[i] * tx.w0);
+        w[i][3] = _mm512_set1_epi32(wy1[i] * tx.w1);
+      }
       for (int c0 = 0; c0 < c; c0 += 16) {
         const __mmask16 m = block_mask(c, c0);
         __m512i even = base, odd = base;
         for (int i = 0; i < n; ++i) {
           if (identity[i]) {
-            const __m512i q = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(
-                m, row0[i] + static_cast<std::size_t>(x) * in[i].pixel_stride + c0));
+            const __m512i v = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, q[i][0] + c0));
             const int kQ22 = 2 * kS8ResizeWeightBits;
-            even = _mm512_add_epi64(even, _mm512_slli_epi64(_mm512_mul_epi32(q, mult[i]), kQ22));
+            even = _mm512_add_epi64(even, _mm512_slli_epi64(_mm512_mul_epi32(v, mult[i]), kQ22));
             odd = _mm512_add_epi64(
-                odd, _mm512_slli_epi64(_mm512_mul_epi32(_mm512_srli_epi64(q, 32), mult[i]), kQ22));
+                odd, _mm512_slli_epi64(_mm512_mul_epi32(_mm512_srli_epi64(v, 32), mult[i]), kQ22));
             continue;
           }
-          const S8ResizeTap tx = xt[i][x];
-          const std::size_t s = in[i].pixel_stride;
-          const std::size_t x0 = static_cast<std::size_t>(tx.i0) * s + c0;
-          const std::size_t x1 = static_cast<std::size_t>(tx.i1) * s + c0;
-          const __m512i q00 = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, row0[i] + x0));
-          const __m512i q01 = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, row0[i] + x1));
-          const __m512i q10 = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, row1[i] + x0));
-          const __m512i q11 = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, row1[i] + x1));
-          __m512i acc = _mm512_mullo_epi32(q00, _mm512_set1_epi32(wy0[i] * tx.w0));
-          acc = _mm512_add_epi32(acc, _mm512_mullo_epi32(q01, _mm512_set1_epi32(wy0[i] * tx.w1)));
-          acc = _mm512_add_epi32(acc, _mm512_mullo_epi32(q10, _mm512_set1_epi32(wy1[i] * tx.w0)));
-          acc = _mm512_add_epi32(acc, _mm512_mullo_epi32(q11, _mm512_set1_epi32(wy1[i] * tx.w1)));
+          __m512i acc = _mm512_setzero_si512();
+          for (int t = 0; t < 4; ++t) {
+            const __m512i v = _mm512_cvtepi8_epi32(_mm_maskz_loadu_epi8(m, q[i][t] + c0));
+            acc = _mm512_add_epi32(acc, _mm512_mullo_epi32(v, w[i][t]));
+          }
           mul_add_even_odd(acc, mult[i], &even, &odd);
         }
         _mm_mask_storeu_epi8(o + c0, m, rq.bytes(even, odd));
