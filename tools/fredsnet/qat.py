@@ -72,32 +72,15 @@ def fake_quant(x: torch.Tensor, scale: float, zero_point: int, relu: bool = Fals
     return xc + (out - xc).detach()
 
 
-def align_corners_matrix(n_in: int, n_out: int, q11: bool) -> torch.Tensor:
-    """[n_out, n_in] bilinear align-corners interpolation along one axis, the source position
-    computed in float32 as s8_resize_tap and torch do; with q11 the fraction is rounded to the
-    int8 kernel's Q11 weight."""
-    scale = np.float32(n_in - 1) / np.float32(n_out - 1) if n_out > 1 else np.float32(0)
-    m = np.zeros((n_out, n_in), dtype=np.float64)
-    for d in range(n_out):
-        src = np.float32(scale * np.float32(d))
-        i0 = min(int(src), n_in - 1)
-        i1 = i0 + (1 if i0 < n_in - 1 else 0)
-        l1 = np.float32(src - np.float32(i0))
-        if q11:
-            l1 = float(np.floor(np.float32(l1 * np.float32(RESIZE_ONE)) + 0.5)) / RESIZE_ONE
-        m[d, i0] += 1.0 - float(l1)
-        m[d, i1] += float(l1)
-    return torch.from_numpy(m.astype(np.float32))
-
-
 def resize_taps(n_in: int, n_out: int, align_corners: bool, scale_factor: float = 0.0):
-    """[n_out, n_in] integer Q11 tap weights of s8_resize_tap (float32 source position, the
-    fraction rounded half away from zero to 1/2048, w0 = 2048 - w1)."""
-    m = np.zeros((n_out, n_in), dtype=np.float64)
+    """(i0, i1, w0, w1) per output index: the source indices and integer Q11 weights of
+    s8_resize_tap (float32 source position, the fraction rounded half away from zero to
+    1/2048, w0 = 2048 - w1)."""
     if align_corners:
         scale = np.float32(n_in - 1) / np.float32(n_out - 1) if n_out > 1 else np.float32(0)
     else:
         scale = np.float32(1.0 / float(scale_factor))
+    i0s, i1s, w0s, w1s = [], [], [], []
     for d in range(n_out):
         if align_corners:
             src = np.float32(scale * np.float32(d))
@@ -109,9 +92,23 @@ def resize_taps(n_in: int, n_out: int, align_corners: bool, scale_factor: float 
         i1 = i0 + (1 if i0 < n_in - 1 else 0)
         l1 = np.float32(src - np.float32(i0))
         w1 = int(np.floor(np.float32(l1 * np.float32(RESIZE_ONE)) + 0.5))
-        m[d, i0] += RESIZE_ONE - w1
-        m[d, i1] += w1
-    return torch.from_numpy(m)
+        i0s.append(i0)
+        i1s.append(i1)
+        w0s.append(RESIZE_ONE - w1)
+        w1s.append(w1)
+    return (torch.tensor(i0s), torch.tensor(i1s), torch.tensor(w0s, dtype=torch.float64),
+            torch.tensor(w1s, dtype=torch.float64))
+
+
+def two_tap(x: torch.Tensor, taps, dim: int, scale: float = 1.0) -> torch.Tensor:
+    """One axis of a bilinear resize: w0 x[i0] + w1 x[i1] (weights times `scale`, in x's
+    dtype). Gathers, not a dense matrix product: the cost is that of the output."""
+    i0, i1, w0, w1 = taps
+    shape = [1] * x.dim()
+    shape[dim] = -1
+    w0 = (w0 * scale).to(x.dtype).view(shape)
+    w1 = (w1 * scale).to(x.dtype).view(shape)
+    return x.index_select(dim, i0) * w0 + x.index_select(dim, i1) * w1
 
 
 def rounding_rshift(p: torch.Tensor, n: int) -> torch.Tensor:
@@ -341,13 +338,19 @@ class QatNet(torch.nn.Module):
 
     def _resize_acc(self, x, name: str, h: int, w: int, align: bool, factor: float = 0.0):
         """(int64 accumulator sum wy wx (q - z), float32 resize of x with the same weights)."""
-        my = self._taps(x.shape[-2], h, align, factor)
-        mx = self._taps(x.shape[-1], w, align, factor)
-        y = torch.einsum("yh,nchw,xw->ncyx", (my / RESIZE_ONE).float(), x,
-                         (mx / RESIZE_ONE).float())
+        ty = self._taps(x.shape[-2], h, align, factor)
+        tx = self._taps(x.shape[-1], w, align, factor)
+        if align:
+            y = two_tap(two_tap(x, ty, -2, 1.0 / RESIZE_ONE), tx, -1, 1.0 / RESIZE_ONE)
+        else:
+            # The 2x and 0.5x half-pixel weights (1/4, 3/4, 1/2) are exact in Q11: torch's
+            # resize computes the same values, faster.
+            y = F.interpolate(x, scale_factor=factor, mode="bilinear", align_corners=False)
         if not self.enabled:
             return None, y
-        acc = torch.einsum("yh,nchw,xw->ncyx", my, self.ints(x, name).double(), mx)
+        # Integer taps on integer values: every partial sum is an integer below 2^30, exact
+        # in float64.
+        acc = two_tap(two_tap(self.ints(x, name).double(), ty, -2), tx, -1)
         return acc.to(torch.int64), y
 
     def resize(self, x, name: str, factor: float, out: str):
@@ -428,18 +431,11 @@ class QatNet(torch.nn.Module):
         out_glo = self.prelu_add(pre, f + ".bnaf2", self.t(f + ".bnaf2.1.weight"), glo, xn, f)
         return torch.cat([out_loc, out_glo], 1)
 
-    def _resize_matrix(self, n_in: int, n_out: int, q11: bool):
-        key = (n_in, n_out, q11)
-        if key not in self._resize_cache:
-            self._resize_cache[key] = align_corners_matrix(n_in, n_out, q11)
-        return self._resize_cache[key]
-
-    def up_aligned(self, x, h: int, w: int, q11: bool):
+    def up_aligned(self, x, h: int, w: int):
+        """The fp32 align-corners resize (the float depth head's, torch's rule)."""
         if x.shape[-2:] == (h, w):
             return x
-        my = self._resize_matrix(x.shape[-2], h, q11)
-        mx = self._resize_matrix(x.shape[-1], w, q11)
-        return torch.einsum("yh,nchw,xw->ncyx", my, x, mx)
+        return F.interpolate(x, size=(h, w), mode="bilinear", align_corners=True)
 
     def head_sum(self, p: str, feats, act: str, h: int, w: int, quantised: bool):
         head = self.model.get_submodule(p)
@@ -454,7 +450,7 @@ class QatNet(torch.nn.Module):
         # The fp32 resize-sum of the float depth head (exact float fractions).
         total = None
         for m, a in zip(ms, alphas):
-            u = self.up_aligned(m, h, w, False)
+            u = self.up_aligned(m, h, w)
             total = u if total is None else total + a * u
         return total
 

@@ -66,24 +66,27 @@ class FakeQuantTest(unittest.TestCase):
 
 
 class ResizeTest(unittest.TestCase):
-    def test_float_matrix_is_torchs_align_corners(self):
-        x = torch.randn(1, 2, 8, 16)
-        m = qat.QatNet.__new__(qat.QatNet)
-        torch.nn.Module.__init__(m)
-        m._resize_cache = {}
-        got = m.up_aligned(x, 128, 256, q11=False)
-        want = F.interpolate(x, size=(128, 256), mode="bilinear", align_corners=True)
-        self.assertLess(float((got - want).abs().max()), 1e-5)
-
-    def test_q11_weights(self):
-        for n_in, n_out in ((8, 128), (16, 256), (64, 128), (4, 64)):
-            f = qat.align_corners_matrix(n_in, n_out, False).numpy().astype(np.float64)
-            q = qat.align_corners_matrix(n_in, n_out, True).numpy().astype(np.float64)
-            np.testing.assert_allclose(q.sum(1), 1.0, atol=1e-6)
-            steps = q * qat.RESIZE_ONE
-            np.testing.assert_allclose(steps, np.round(steps), atol=1e-3)
+    def test_q11_taps_against_the_float_fractions(self):
+        for n_in, n_out, align, factor in ((8, 128, True, 0), (16, 256, True, 0),
+                                           (64, 128, True, 0), (4, 64, True, 0),
+                                           (16, 32, False, 2.0), (32, 16, False, 0.5)):
+            taps = qat.resize_taps(n_in, n_out, align, factor)
+            i0, i1, w0, w1 = taps
+            np.testing.assert_array_equal((w0 + w1).numpy(), qat.RESIZE_ONE)
+            # The float resize of each unit vector gives the float fractions.
+            f = np.stack([F.interpolate(torch.eye(n_in)[j].view(1, 1, n_in, 1), size=(n_out, 1),
+                                        mode="bilinear", align_corners=align)[0, 0, :, 0].numpy()
+                          for j in range(n_in)], 1)
+            q = np.zeros((n_out, n_in))
+            q[np.arange(n_out), i0.numpy()] += w0.numpy() / qat.RESIZE_ONE
+            q[np.arange(n_out), i1.numpy()] += w1.numpy() / qat.RESIZE_ONE
             self.assertLessEqual(np.abs(q - f).max(), 0.5 / qat.RESIZE_ONE + 1e-6)
-            self.assertGreater(np.abs(q - f).max(), 0.0)  # the rounding is really applied
+            if align:
+                self.assertGreater(np.abs(q - f).max(), 1e-7)  # the rounding is really applied
+            else:
+                self.assertLess(np.abs(q - f).max(), 1e-7)  # 1/4, 3/4, 1/2 are exact
+            y = qat.two_tap(torch.randn(2, 3, n_in, 5), taps, -2, 1.0 / qat.RESIZE_ONE)
+            self.assertEqual(tuple(y.shape), (2, 3, n_out, 5))
 
 
 class TinyConv(torch.nn.Module):
