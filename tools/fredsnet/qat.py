@@ -111,6 +111,22 @@ def two_tap(x: torch.Tensor, taps, dim: int, scale: float = 1.0) -> torch.Tensor
     return x.index_select(dim, i0) * w0 + x.index_select(dim, i1) * w1
 
 
+def integer_conv2d(x: torch.Tensor, w: torch.Tensor, stride: int, pad: int) -> torch.Tensor:
+    """Exact int64 sum of w * x for integer x in [-255, 255] and w in [-127, 127], from float32
+    convolutions: a float32 sum of integers is exact while every partial sum stays below 2^24,
+    which holds for any order when taps * 255 * 127 < 2^24 (518 taps); above that x is split
+    as 16 * hi + lo (|hi| <= 16, 0 <= lo < 16), each half then below 2^24 up to 8256 taps."""
+    taps = w[0].numel()
+    if taps * 255 * 127 < 2 ** 24:
+        return torch.round(F.conv2d(x.float(), w.float(), None, stride, pad)).to(torch.int64)
+    if taps * 16 * 127 >= 2 ** 24:
+        return F.conv2d(x.double(), w.double(), None, stride, pad).to(torch.int64)
+    hi = torch.div(x, 16, rounding_mode="floor")
+    lo = x - 16 * hi
+    return (16 * torch.round(F.conv2d(hi.float(), w.float(), None, stride, pad)).to(torch.int64)
+            + torch.round(F.conv2d(lo.float(), w.float(), None, stride, pad)).to(torch.int64))
+
+
 def rounding_rshift(p: torch.Tensor, n: int) -> torch.Tensor:
     """qsim.rounding_rshift on int64 tensors: round(p / 2^n), ties away from zero."""
     return (p + (1 << (n - 1)) - (p < 0).to(torch.int64)) >> n
@@ -238,8 +254,8 @@ class QatNet(torch.nn.Module):
         return self._int_conv(xp, stores, out, stride, p, act, slopes, y)
 
     def _int_conv(self, xp, stores, out, stride, pad, act, slopes, y):
-        """The engine's integer convolution: int32 accumulator (exact in float64: every
-        product and partial sum is an integer below 2^31), per-channel multiplier and shift
+        """The engine's integer convolution: int32 accumulator (integer_conv2d), per-channel
+        multiplier and shift
         (qsim.conv_requant_params), PReLU's negative-side multiplier, one rounding."""
         c = self.convs[stores[0]]
         folded = {m: self._folded(m) for m in self.groups[c["group"] or stores[0]]}
@@ -252,8 +268,8 @@ class QatNet(torch.nn.Module):
             bq = torch.from_numpy(qsim.quantize_bias(b.detach().numpy(), s_in, sw.numpy())
                                   .astype(np.int64))
             bi = bq if bi is None else bi + bq
-        acc = F.conv2d(self.ints(xp, c["input"]).double(), torch.cat(wi, 1).double(),
-                       bi.double(), stride, pad).to(torch.int64)
+        acc = integer_conv2d(self.ints(xp, c["input"]), torch.cat(wi, 1), stride, pad) + \
+            bi.view(1, -1, 1, 1)
         sl = slopes.detach().numpy() if slopes is not None else None
         rq = qsim.conv_requant_params(s_in, sw.numpy(), self.acts[out][0], sl)
         rq = torch.from_numpy(rq.astype(np.int64)).view(4, 1, -1, 1, 1)

@@ -141,6 +141,18 @@ class IntegerOpsTest(unittest.TestCase):
                                activation="prelu")
             np.testing.assert_array_equal(got, qsim.dequantize(want, s_out, z_out))
 
+    def test_integer_conv2d_is_exact(self):
+        r = np.random.default_rng(9)
+        for cin, k in ((3, 3), (64, 3), (128, 3), (512, 1)):  # direct, and split at 576+ taps
+            x = r.integers(-255, 256, size=(1, cin, 6, 7))
+            w = r.integers(-127, 128, size=(4, cin, k, k))
+            x[..., 0, 0] = 255  # the worst case at one output: every product at its maximum
+            w[0] = 127
+            got = qat.integer_conv2d(torch.from_numpy(x), torch.from_numpy(w).float(), 1, k // 2)
+            want = qsim.conv2d_acc(x[0].transpose(1, 2, 0), w.transpose(0, 2, 3, 1), None, 0,
+                                   pad=k // 2)
+            np.testing.assert_array_equal(got[0].permute(1, 2, 0).numpy(), want)
+
     def test_add_and_prelu_add_match_qsim_on_ties(self):
         net = qat.QatNet(TinyConv(0), {"in": (1.0, 0), "out": (1.0, 0)}, CONV)
         r = np.random.default_rng(5)
