@@ -39,6 +39,12 @@ endif()
 if(PANONAV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # GCC's flow analysis misreads the instrumented code: with ASan it reports libstdc++'s own
+  # std::regex/std::function members as maybe uninitialised (GCC 12), which -Werror would
+  # turn into a failed build. The unsanitised builds keep the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # Warnings are errors on our code only (third-party headers come in as SYSTEM).

@@ -150,10 +150,10 @@ TEST(ReplayCli, DefaultModelIsTheInt8Demo) {
                                                kBin + " replay --out " + out + " --threads 2");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("models/demo-lite-int8.safetensors (256x128"), std::string::npos) << r.out;
-  const std::regex summary_re(R"(sector error over 8 scenes: mean of medians ([0-9.]+) m)");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, summary_re)) << r.out;
-  EXPECT_LT(std::stod(m[1].str()), 0.35) << r.out;
+  const std::string key = "sector error over 8 scenes: mean of medians ";
+  const std::size_t at = r.out.find(key);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_LT(std::stod(r.out.substr(at + key.size())), 0.35) << r.out;
 }
 
 TEST(ReplayCli, CanplayerReplaysTheLog) {

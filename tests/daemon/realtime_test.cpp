@@ -75,6 +75,11 @@ TEST(Realtime, SchedFifoRefusedNamesTheKeyAndTheRemedy) {
 }
 
 TEST(Realtime, MlockallRefusedNamesTheKeyAndTheRemedy) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer replaces mlockall with a stub that locks nothing and returns 0, so the
+  // refusal this test provokes cannot happen in that build; the plain builds run it.
+  GTEST_SKIP() << "mlockall is a no-op under AddressSanitizer";
+#endif
   RealtimeConfig c;
   c.mlockall = true;
   const std::string m = message_in_child(c);
