@@ -9,6 +9,7 @@
 #include <cstddef>
 
 #include "kernels/pointwise.hpp"
+#include "kernels/resize_source_tap.hpp"
 
 namespace panonav::kernels {
 namespace {
@@ -18,26 +19,10 @@ struct Tap {
   float l0, l1;
 };
 
-// One axis of torch's bilinear coordinate rule (UpSampleKernel's compute_source_index and
-// its neighbour/lambda choice), in float as torch computes it for float tensors.
+// One axis of torch's bilinear coordinate rule (resize_source_tap.hpp) as fp32 weights.
 Tap source_tap(int dst, int in_size, int out_size, const ResizeParams& p) {
-  float src;
-  if (p.mode == ResizeMode::kAlignCorners) {
-    const float scale =
-        out_size > 1 ? static_cast<float>(in_size - 1) / static_cast<float>(out_size - 1) : 0.0f;
-    src = scale * static_cast<float>(dst);
-  } else {
-    const float scale = static_cast<float>(1.0 / static_cast<double>(p.scale_factor));
-    src = scale * (static_cast<float>(dst) + 0.5f) - 0.5f;
-    if (src < 0.0f) src = 0.0f;
-  }
-  Tap t;
-  t.i0 = static_cast<int>(src);
-  if (t.i0 > in_size - 1) t.i0 = in_size - 1;
-  t.i1 = t.i0 + (t.i0 < in_size - 1 ? 1 : 0);
-  t.l1 = src - static_cast<float>(t.i0);
-  t.l0 = 1.0f - t.l1;
-  return t;
+  const ResizeSource s = resize_source(dst, in_size, out_size, p.mode, p.scale_factor);
+  return Tap{s.i0, s.i1, 1.0f - s.l1, s.l1};
 }
 
 // The channel loop with the epilogue's choices hoisted out, so each variant is a straight

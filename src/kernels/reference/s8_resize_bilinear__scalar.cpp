@@ -1,30 +1,20 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 
+#include "kernels/resize_source_tap.hpp"
 #include "kernels/s8_pointwise.hpp"
 #include "kernels/s8_requant.hpp"
 
 namespace panonav::kernels {
 
-// The source coordinate and fraction exactly as f32_resize_bilinear__scalar computes them.
+// The fp32 resizes' source coordinate and fraction, the fraction rounded to the weight bits.
 S8ResizeTap s8_resize_tap(int dst, int in_size, int out_size, ResizeMode mode, float scale_factor) {
-  float src;
-  if (mode == ResizeMode::kAlignCorners) {
-    const float scale =
-        out_size > 1 ? static_cast<float>(in_size - 1) / static_cast<float>(out_size - 1) : 0.0f;
-    src = scale * static_cast<float>(dst);
-  } else {
-    const float scale = static_cast<float>(1.0 / static_cast<double>(scale_factor));
-    src = scale * (static_cast<float>(dst) + 0.5f) - 0.5f;
-    if (src < 0.0f) src = 0.0f;
-  }
+  const ResizeSource s = resize_source(dst, in_size, out_size, mode, scale_factor);
   S8ResizeTap t;
-  t.i0 = static_cast<int>(src);
-  if (t.i0 > in_size - 1) t.i0 = in_size - 1;
-  t.i1 = t.i0 + (t.i0 < in_size - 1 ? 1 : 0);
-  const float l1 = src - static_cast<float>(t.i0);
+  t.i0 = s.i0;
+  t.i1 = s.i1;
   constexpr float kOne = static_cast<float>(1 << kS8ResizeWeightBits);
-  t.w1 = static_cast<std::int32_t>(std::round(l1 * kOne));  // l1 in [0, 1): exact in float
+  t.w1 = static_cast<std::int32_t>(std::round(s.l1 * kOne));  // l1 in [0, 1): exact in float
   t.w0 = (1 << kS8ResizeWeightBits) - t.w1;
   return t;
 }
