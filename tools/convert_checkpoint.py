@@ -4,26 +4,30 @@
 
     convert_checkpoint.py IN.pth OUT.safetensors [--input-size HxW] [--config NAME]
 
-Two input formats are recognised:
-  * the authors' release: {'args': ..., 'kargs': {'num_classes', 'backbone'},
-    'state_dict': ...}; the widths are those of --config (default: published);
-  * panonav training checkpoints: {'panonav_config': <config dict of
-    docs/MODEL_FORMAT.md>, 'model': state_dict}.
-Names are checked strictly: any missing, unexpected or mis-shaped tensor is listed and
-the conversion fails with exit status 2.
+Accepted layouts (fredsnet/checkpoint_layout.py): the authors' release ({'args', 'kargs',
+'state_dict'}), a bare state_dict, either saved from nn.DataParallel ('module.' names), and
+panonav training checkpoints ({'panonav_config', 'model'}). The widths, backbone and class
+count are read from the tensors and checked against `kargs`; --config NAME additionally
+requires those of a named configuration. Names are checked strictly: any missing,
+unexpected or mis-shaped tensor is listed and the conversion fails with exit status 2.
+The file records where it came from (metadata `panonav.provenance`).
 """
 
 import argparse
+import hashlib
+import json
+import os
 import pickle
 import sys
 
 import torch
 
-from fredsnet import checkpoint_reader, configs, export
+from fredsnet import checkpoint_layout, checkpoint_reader, configs, export
 from fredsnet.model import FreDSNet
 from fredsnet.model_config import ModelConfig
 
 EXIT_BAD_INPUT = 2
+AUTHORS_INPUT = (256, 512)  # FREDSNET_SPEC.md: the published model's H x W
 
 
 class ConversionError(Exception):
@@ -49,32 +53,28 @@ def read_checkpoint(path: str, trust_pickle: bool):
                               % (path, e))
 
 
-def config_and_state(ckpt, base: ModelConfig, size):
-    """(ModelConfig, state_dict) for either checkpoint format."""
-    if not isinstance(ckpt, dict):
-        raise ConversionError("checkpoint is a %s, expected a dict" % type(ckpt).__name__)
-    if "panonav_config" in ckpt:
-        cfg = ModelConfig.from_dict(dict(ckpt["panonav_config"]))
-        state = ckpt.get("model")
-        if size is not None:
-            cfg = cfg.replace(input_h=size[0], input_w=size[1])
-    elif "state_dict" in ckpt and "kargs" in ckpt:
-        kargs = ckpt["kargs"]
-        backbone = kargs.get("backbone", base.backbone)
-        if backbone != base.backbone:
-            raise ConversionError("kargs backbone %r, but the --config widths are for %r"
-                                  % (backbone, base.backbone))
-        h, w = size if size is not None else (256, 512)
-        cfg = base.replace(num_classes=int(kargs.get("num_classes", base.num_classes)),
-                           input_h=h, input_w=w)
-        state = ckpt["state_dict"]
-    else:
-        raise ConversionError("unrecognised checkpoint: keys %s; expected 'state_dict' and "
-                              "'kargs' (authors) or 'panonav_config' and 'model' (panonav)"
-                              % sorted(ckpt)[:8])
-    if not isinstance(state, dict):
-        raise ConversionError("checkpoint holds no state_dict")
-    return cfg, state
+def config_and_state(ckpt, size, expect: ModelConfig = None):
+    """(ModelConfig, state_dict, layout name, the checkpoint's other fields)."""
+    try:
+        layout, state, extra = checkpoint_layout.unwrap(ckpt)
+        if layout == "panonav":
+            cfg = ModelConfig.from_dict(dict(extra["panonav_config"]))
+            if size is not None:
+                cfg = cfg.replace(input_h=size[0], input_w=size[1])
+        else:
+            cfg = checkpoint_layout.infer_config(state, size or AUTHORS_INPUT)
+            checkpoint_layout.check_kargs(extra.get("kargs"), cfg)
+    except checkpoint_layout.LayoutError as e:
+        raise ConversionError(str(e))
+    if expect is not None:
+        widths = ("backbone", "stem_width", "stage_planes", "latent", "decoder_tail",
+                  "head_width", "num_classes")
+        diff = ["%s %r (--config: %r)" % (k, getattr(cfg, k), getattr(expect, k))
+                for k in widths if getattr(cfg, k) != getattr(expect, k)]
+        if diff:
+            raise ConversionError("checkpoint is not the --config architecture: "
+                                  + "; ".join(diff))
+    return cfg, state, layout, extra
 
 
 def check_names(model: FreDSNet, state) -> None:
@@ -97,12 +97,38 @@ def check_names(model: FreDSNet, state) -> None:
     raise ConversionError("\n".join(lines))
 
 
-def convert(src: str, dst: str, base: ModelConfig, size=None, trust_pickle=False) -> int:
-    cfg, state = config_and_state(read_checkpoint(src, trust_pickle), base, size)
+def sha256(path: str) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def plain(value):
+    """A JSON-safe copy of checkpoint fields (training arguments may hold any object)."""
+    return json.loads(json.dumps(value, default=str))
+
+
+def provenance(src: str, layout: str, extra: dict) -> dict:
+    doc = {"source": "%s (sha256 %s)" % (os.path.basename(src), sha256(src)),
+           "tool": "tools/convert_checkpoint.py", "layout": layout}
+    if "kargs" in extra:
+        doc["kargs"] = plain(extra["kargs"])
+    args = extra.get("args")
+    if args is not None:
+        doc["training_args"] = plain(vars(args) if hasattr(args, "__dict__") else args)
+    return doc
+
+
+def convert(src: str, dst: str, expect: ModelConfig = None, size=None,
+            trust_pickle=False) -> int:
+    cfg, state, layout, extra = config_and_state(read_checkpoint(src, trust_pickle), size,
+                                                 expect)
     model = FreDSNet(cfg)
     check_names(model, state)
     model.load_state_dict(state, strict=True)
-    return export.export(model.eval(), dst)
+    return export.export(model.eval(), dst, provenance(src, layout, extra))
 
 
 def main(argv=None) -> int:
@@ -111,17 +137,19 @@ def main(argv=None) -> int:
     ap.add_argument("dst", metavar="OUT.safetensors")
     ap.add_argument("--input-size", type=parse_size, default=None, metavar="HxW",
                     help="input size recorded in the file (default 256x512 for the "
-                         "authors' checkpoint, the stored one for panonav checkpoints)")
-    ap.add_argument("--config", default="published", choices=configs.NAMES,
-                    help="widths for an authors' checkpoint (default: published)")
+                         "authors' checkpoint and state_dicts, the stored one for panonav "
+                         "checkpoints)")
+    ap.add_argument("--config", default=None, choices=configs.NAMES,
+                    help="refuse the checkpoint unless it has this named configuration's "
+                         "widths (default: any widths, read from the tensors)")
     ap.add_argument("--trust-pickle", action="store_true",
                     help="allow arbitrary objects in the checkpoint (runs pickle code)")
     args = ap.parse_args(argv)
     torch.set_num_threads(2)
     try:
-        n = convert(args.src, args.dst, configs.get(args.config), args.input_size,
-                    args.trust_pickle)
-    except (ConversionError, ValueError) as e:
+        expect = configs.get(args.config) if args.config else None
+        n = convert(args.src, args.dst, expect, args.input_size, args.trust_pickle)
+    except (ConversionError, ValueError, OSError) as e:
         print("convert_checkpoint: %s" % e, file=sys.stderr)
         return EXIT_BAD_INPUT
     print("wrote %s: %d tensors" % (args.dst, n))

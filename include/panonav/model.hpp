@@ -104,6 +104,9 @@ class Model {
   // In the order of expected_tensors(config()), whatever the order in the file.
   std::span<const TensorInfo> tensors() const;
   const std::string& source_name() const;
+  // A "__metadata__" entry of the file as stored (nullptr if absent): "panonav" is the
+  // configuration, "panonav.provenance" where the weights came from (docs/MODEL_FORMAT.md).
+  const std::string* metadata(std::string_view key) const;
 
   struct Impl;
 

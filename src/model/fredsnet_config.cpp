@@ -16,7 +16,8 @@ namespace panonav {
 namespace {
 
 constexpr std::string_view kFormat = "panonav.fredsnet";
-constexpr std::int64_t kVersion = 1;
+// Version 2: the head mediators carry the authors' exact names (ScaleMediator.<i>.0.layer1.*).
+constexpr std::int64_t kVersion = 2;
 
 constexpr std::array<std::string_view, 15> kKeys = {
     "format",       "version", "precision",    "backbone",   "stem_width",
@@ -214,6 +215,11 @@ Result<FredsnetConfig> parse_fredsnet_config(std::string_view text) {
   }
   const json::Value& version = r.at("version");
   if (!version.as_int64()) return ConfigReader::bad("version", "an integer", version);
+  if (*version.as_int64() == 1) {
+    return unsupported(
+        "config key 'version': version 1 (head mediators named ScaleMediator.<i>.layer1.*, "
+        "before the authors' exact names); upgrade the file with tools/upgrade_model.py");
+  }
   if (*version.as_int64() != kVersion) {
     return unsupported("config key 'version': this reader knows version " +
                        std::to_string(kVersion) + ", found " + version.text());

@@ -145,13 +145,15 @@ class TensorList {
     // d1..d6 widths; the semantic head reads d2..d6, the depth head d4..d6.
     const std::int64_t d[6] = {f[3], f[2], f[1], f[0], d5, d6};
     for (int i = 0; i < 5; ++i) {
-      wconv("SemanticSegmentator.ScaleMediator." + std::to_string(i), d[i + 1], head, Act::kRelu);
+      wconv("SemanticSegmentator.ScaleMediator." + std::to_string(i) + ".0", d[i + 1], head,
+            Act::kRelu);
     }
     for (int i = 1; i <= 4; ++i) add("SemanticSegmentator.alphas." + std::to_string(i), {1});
     circ_conv("SemanticSegmentator.outSemanticConv", head, cfg.num_classes, 3, Act::kRelu, true);
 
     for (int i = 0; i < 3; ++i) {
-      wconv("DepthEstimator.ScaleMediator." + std::to_string(i), d[i + 3], head, Act::kPrelu);
+      wconv("DepthEstimator.ScaleMediator." + std::to_string(i) + ".0", d[i + 3], head,
+            Act::kPrelu);
     }
     for (int i = 1; i <= 2; ++i) add("DepthEstimator.alphas." + std::to_string(i), {1});
     circ_conv("DepthEstimator.outDepthConv", head, 1, 3, Act::kRelu, false);

@@ -17,6 +17,7 @@ struct Model::Impl {
   FredsnetConfig config;
   std::vector<TensorInfo> tensors;   // in the order of expected_tensors(config)
   std::vector<std::size_t> by_name;  // indices into tensors, sorted by name
+  std::vector<std::pair<std::string, std::string>> metadata;  // the header's, in its order
 };
 
 namespace {
@@ -137,6 +138,7 @@ Result<std::unique_ptr<Model::Impl>> validate(std::span<const std::byte> bytes,
   impl->config = std::move(config);
   impl->tensors = std::move(tensors);
   impl->by_name = name_index(impl->tensors);
+  impl->metadata = std::move(file.metadata);
   return impl;
 }
 
@@ -174,6 +176,13 @@ std::span<const TensorInfo> Model::tensors() const {
 
 const std::string& Model::source_name() const {
   return impl_->source;
+}
+
+const std::string* Model::metadata(std::string_view key) const {
+  for (const auto& [k, v] : impl_->metadata) {
+    if (k == key) return &v;
+  }
+  return nullptr;
 }
 
 }  // namespace panonav

@@ -948,9 +948,9 @@ Result<Graph> Builder::build() {
       if (i > 0) {
         PANONAV_ASSIGN_OR_RETURN(alpha, w_.read_scalar(p + ".alphas." + n));
       }
-      PANONAV_ASSIGN_OR_RETURN(TensorRef m,
-                               wconv(p + ".ScaleMediator." + n, inputs[i], cfg_.head_width, act));
-      resize(p + ".ScaleMediator." + n + ".up", m, sum, kernels::ResizeMode::kAlignCorners, 0.0f,
+      PANONAV_ASSIGN_OR_RETURN(
+          TensorRef m, wconv(p + ".ScaleMediator." + n + ".0", inputs[i], cfg_.head_width, act));
+      resize(p + ".ScaleMediator." + n + ".1", m, sum, kernels::ResizeMode::kAlignCorners, 0.0f,
              i > 0, alpha);
     }
     return sum;
@@ -992,8 +992,8 @@ Result<TensorRef> Builder::float_depth_head(std::span<const TensorRef> inputs) {
     if (i > 0) {
       PANONAV_ASSIGN_OR_RETURN(alpha, w_.read_scalar(p + ".alphas." + n));
     }
-    PANONAV_ASSIGN_OR_RETURN(
-        TensorRef m, q_wconv(p + ".ScaleMediator." + n, inputs[i], cfg_.head_width, Act::kPrelu));
+    PANONAV_ASSIGN_OR_RETURN(TensorRef m, q_wconv(p + ".ScaleMediator." + n + ".0", inputs[i],
+                                                  cfg_.head_width, Act::kPrelu));
     const Dims dm = desc(m);
     const std::string mname = td(m).name;
     TensorRef mf = new_tensor(mname + ".f32", dm.h, dm.w, m.c);
@@ -1101,8 +1101,8 @@ Result<Graph> Builder::build_decomposed() {
       if (i > 0) {
         PANONAV_ASSIGN_OR_RETURN(alpha, w_.read_scalar(p + ".alphas." + n));
       }
-      PANONAV_ASSIGN_OR_RETURN(TensorRef m,
-                               q_wconv(p + ".ScaleMediator." + n, inputs[i], cfg_.head_width, a));
+      PANONAV_ASSIGN_OR_RETURN(
+          TensorRef m, q_wconv(p + ".ScaleMediator." + n + ".0", inputs[i], cfg_.head_width, a));
       op.inputs.push_back(m);
       op.alphas.push_back(alpha);
     }

@@ -14,7 +14,7 @@ using testing::ConfigJson;
 
 // The example document of MODEL_FORMAT.md, verbatim.
 constexpr const char* kPublished = R"({
-  "format": "panonav.fredsnet", "version": 1, "precision": "fp32",
+  "format": "panonav.fredsnet", "version": 2, "precision": "fp32",
   "backbone": "resnet50", "stem_width": 64, "stage_planes": [64, 128, 256, 512],
   "latent": 1024, "decoder_tail": [64, 16], "head_width": 128,
   "num_classes": 14, "input_h": 256, "input_w": 512,
@@ -91,9 +91,11 @@ constexpr StatusCode kInvalid = StatusCode::kInvalidArgument;
 const Violation kViolations[] = {
     {"format", "\"panonav.other\"", kInvalid, "'format'"},
     {"format", "1", kInvalid, "'format'"},
-    {"version", "2", StatusCode::kUnsupported, "'version'"},
+    {"version", "3", StatusCode::kUnsupported, "'version'"},
+    // Version 1 named the mediators without the authors' ".0."; the error says how to upgrade.
+    {"version", "1", StatusCode::kUnsupported, "tools/upgrade_model.py"},
     {"version", "1.0", kInvalid, "'version'"},
-    {"version", "\"1\"", kInvalid, "'version'"},
+    {"version", "\"2\"", kInvalid, "'version'"},
     {"precision", "\"int16\"", StatusCode::kUnsupported, "'precision'"},
     // int8 is a precision, but needs its quantisation document (tests/nn/int8_engine_test.cpp).
     {"precision", "\"int8\"", kInvalid, "'quantisation'"},

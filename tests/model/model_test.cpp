@@ -356,7 +356,7 @@ TEST(Model, ConfigurationMismatch) {
   wider.head_width = 20;
   const std::string shape_msg =
       load_error(model_builder(r18, 23, ConfigJson(wider).str()), StatusCode::kInvalidArgument);
-  EXPECT_NE(shape_msg.find("'SemanticSegmentator.ScaleMediator.0.layer1.4.Conv.weight' has shape "
+  EXPECT_NE(shape_msg.find("'SemanticSegmentator.ScaleMediator.0.0.layer1.4.Conv.weight' has shape "
                            "[16,8,1,1], expected [20,8,1,1]"),
             std::string::npos)
       << shape_msg;

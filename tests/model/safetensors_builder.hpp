@@ -61,7 +61,7 @@ class ConfigJson {
                      : c.backbone == Backbone::kResNet34 ? "resnet34"
                                                          : "resnet50";
     set("format", "\"panonav.fredsnet\"");
-    set("version", "1");
+    set("version", "2");
     set("precision", json_quote(c.precision));
     set("backbone", json_quote(bb));
     set("stem_width", std::to_string(c.stem_width));

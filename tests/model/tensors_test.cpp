@@ -255,10 +255,10 @@ TEST(ExpectedTensors, TinyResNet18NamesAndShapes) {
   expect_shape(s, "Decoder.U2.2.block.0.bnaf2.1.weight", {4});
 
   const std::string sem = "SemanticSegmentator.";
-  expect_shape(s, sem + "ScaleMediator.0.layer1.0.Conv.weight", {8, 32, 1, 1});
-  expect_shape(s, sem + "ScaleMediator.4.layer1.4.Conv.weight", {16, 2, 1, 1});
-  expect_shape(s, sem + "ScaleMediator.4.layer1.4.bn.weight", {16});
-  EXPECT_EQ(find(s, sem + "ScaleMediator.0.layer1.0.prelu.weight"), nullptr);  // relu
+  expect_shape(s, sem + "ScaleMediator.0.0.layer1.0.Conv.weight", {8, 32, 1, 1});
+  expect_shape(s, sem + "ScaleMediator.4.0.layer1.4.Conv.weight", {16, 2, 1, 1});
+  expect_shape(s, sem + "ScaleMediator.4.0.layer1.4.bn.weight", {16});
+  EXPECT_EQ(find(s, sem + "ScaleMediator.0.0.layer1.0.prelu.weight"), nullptr);  // relu
   expect_shape(s, sem + "alphas.1", {1});
   expect_shape(s, sem + "alphas.4", {1});
   expect_shape(s, sem + "outSemanticConv.Conv.weight", {14, 16, 3, 3});
@@ -266,10 +266,10 @@ TEST(ExpectedTensors, TinyResNet18NamesAndShapes) {
   EXPECT_EQ(find(s, sem + "outSemanticConv.prelu.weight"), nullptr);
 
   const std::string dep = "DepthEstimator.";
-  expect_shape(s, dep + "ScaleMediator.0.layer1.0.Conv.weight", {2, 8, 1, 1});
-  expect_shape(s, dep + "ScaleMediator.2.layer1.2.prelu.weight", {2});
+  expect_shape(s, dep + "ScaleMediator.0.0.layer1.0.Conv.weight", {2, 8, 1, 1});
+  expect_shape(s, dep + "ScaleMediator.2.0.layer1.2.prelu.weight", {2});
   expect_shape(s, dep + "alphas.2", {1});
-  EXPECT_EQ(find(s, dep + "ScaleMediator.3.layer1.0.Conv.weight"), nullptr);
+  EXPECT_EQ(find(s, dep + "ScaleMediator.3.0.layer1.0.Conv.weight"), nullptr);
   EXPECT_EQ(find(s, dep + "alphas.3"), nullptr);
   expect_shape(s, dep + "outDepthConv.Conv.weight", {1, 16, 3, 3});
   expect_shape(s, dep + "outDepthConv.Conv.bias", {1});
@@ -284,9 +284,9 @@ TEST(ExpectedTensors, TinyResNet18NamesAndShapes) {
   EXPECT_LT(pos("Encoder.convB4.layer1.4.prelu.weight"),
             pos("Decoder.convB4.layer1.0.Conv.weight"));
   EXPECT_LT(pos("Decoder.U2.2.block.0.bnaf2.1.weight"),
-            pos(sem + "ScaleMediator.0.layer1.0.Conv.weight"));
+            pos(sem + "ScaleMediator.0.0.layer1.0.Conv.weight"));
   EXPECT_LT(pos(sem + "outSemanticConv.bn.running_var"),
-            pos(dep + "ScaleMediator.0.layer1.0.Conv.weight"));
+            pos(dep + "ScaleMediator.0.0.layer1.0.Conv.weight"));
 }
 
 TEST(ExpectedTensors, PublishedBottleneckShapes) {
@@ -310,9 +310,9 @@ TEST(ExpectedTensors, PublishedBottleneckShapes) {
   expect_shape(s, "Decoder.convB4.layer1.0.Conv.weight", {256, 1024, 1, 1});
   expect_shape(s, "Decoder.U1.0.layer1.4.Conv.weight", {64, 64, 1, 1});
   expect_shape(s, "Decoder.U2.0.layer1.4.Conv.weight", {16, 16, 1, 1});
-  expect_shape(s, "SemanticSegmentator.ScaleMediator.0.layer1.0.Conv.weight", {256, 1024, 1, 1});
+  expect_shape(s, "SemanticSegmentator.ScaleMediator.0.0.layer1.0.Conv.weight", {256, 1024, 1, 1});
   expect_shape(s, "SemanticSegmentator.outSemanticConv.Conv.weight", {14, 128, 3, 3});
-  expect_shape(s, "DepthEstimator.ScaleMediator.0.layer1.0.Conv.weight", {64, 256, 1, 1});
+  expect_shape(s, "DepthEstimator.ScaleMediator.0.0.layer1.0.Conv.weight", {64, 256, 1, 1});
 }
 
 }  // namespace

@@ -47,6 +47,18 @@ class Upsample2(nn.Module):
         return up(x)
 
 
+class UpsampleAligned(nn.Module):
+    """upAC(s) as a module: the authors' mediators are Sequential(WConv, Upsample), so their
+    tensors carry the Sequential's index (ScaleMediator.<i>.0.layer1.*)."""
+
+    def __init__(self, scale: int):
+        super().__init__()
+        self.scale = scale
+
+    def forward(self, x):
+        return up_aligned(x, self.scale)
+
+
 class CircConv(nn.Module):
     def __init__(self, cin: int, cout: int, act: str, bn: bool, k: int):
         super().__init__()

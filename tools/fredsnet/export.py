@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Reference model -> panonav model file (docs/MODEL_FORMAT.md)."""
 
-from typing import List, Tuple
+import json
+from typing import List, Optional, Tuple
 
 import numpy as np
 import torch
@@ -11,6 +12,7 @@ from .model import FreDSNet
 from .model_config import ModelConfig
 
 METADATA_KEY = "panonav"
+PROVENANCE_KEY = "panonav.provenance"  # docs/MODEL_FORMAT.md, "Provenance"
 
 
 def used_tensors(model: FreDSNet) -> List[Tuple[str, Tuple[int, ...]]]:
@@ -28,10 +30,13 @@ def export_arrays(model: FreDSNet):
     return arrays
 
 
-def export(model: FreDSNet, path: str) -> int:
+def export(model: FreDSNet, path: str, provenance: Optional[dict] = None) -> int:
     """Writes the model file; returns the number of tensors written."""
     arrays = export_arrays(model)
-    safetensors_io.save(path, arrays, {METADATA_KEY: model.cfg.to_json()})
+    meta = {METADATA_KEY: model.cfg.to_json()}
+    if provenance:
+        meta[PROVENANCE_KEY] = json.dumps(provenance, sort_keys=True)
+    safetensors_io.save(path, arrays, meta)
     return len(arrays)
 
 

@@ -6,7 +6,7 @@ from typing import Dict, List
 import torch
 import torch.nn as nn
 
-from .blocks import CircConv, FourierBlock, Upsample2, WConv, bn_names, down, up, up_aligned
+from .blocks import CircConv, FourierBlock, Upsample2, UpsampleAligned, WConv, down, up
 from .model_config import ModelConfig
 from .resnet import ResNet
 
@@ -89,26 +89,28 @@ class Decoder(nn.Module):
 class Head(nn.Module):
     """Learned-weighted sum of mediated decoder features, then one circular conv.
 
-    Mediator i brings its input to full resolution with upAC(scales[i]); alphas.0 exists
-    in the checkpoint but M0 is added unweighted.
+    Mediator i is Sequential(WConv, upAC(scales[i])), as in the authors' code, so its
+    tensors are ScaleMediator.<i>.0.layer1.*; alphas.0 exists in the checkpoint but M0 is
+    added unweighted.
     """
 
     def __init__(self, widths: List[int], scales: List[int], head: int, act: str):
         super().__init__()
-        self.scales = scales
-        self.ScaleMediator = nn.ModuleList([WConv(c, head, act) for c in widths])
+        self.ScaleMediator = nn.ModuleList([
+            nn.Sequential(WConv(c, head, act), UpsampleAligned(s))
+            for c, s in zip(widths, scales)])
         self.alphas = nn.ParameterList([nn.Parameter(torch.ones(1)) for _ in widths])
 
     def mix(self, feats):
-        s = up_aligned(self.ScaleMediator[0](feats[0]), self.scales[0])
+        s = self.ScaleMediator[0](feats[0])
         for i in range(1, len(feats)):
-            s = s + self.alphas[i] * up_aligned(self.ScaleMediator[i](feats[i]), self.scales[i])
+            s = s + self.alphas[i] * self.ScaleMediator[i](feats[i])
         return s
 
     def used_names(self, prefix: str) -> List[str]:
         names = []
         for i, m in enumerate(self.ScaleMediator):
-            names += m.used_names("%sScaleMediator.%d." % (prefix, i))
+            names += m[0].used_names("%sScaleMediator.%d.0." % (prefix, i))
         names += ["%salphas.%d" % (prefix, i) for i in range(1, len(self.alphas))]
         return names
 

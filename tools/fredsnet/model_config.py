@@ -6,7 +6,9 @@ import json
 from typing import List
 
 FORMAT = "panonav.fredsnet"
-VERSION = 1
+# 2: head mediators under the authors' exact names, ScaleMediator.<i>.0.layer1.* (1 lacked
+# the Sequential's ".0"; tools/upgrade_model.py converts).
+VERSION = 2
 BACKBONES = ("resnet18", "resnet34", "resnet50")
 
 # FREDSNET_SPEC.md, index order of the published 14-class model.
@@ -67,6 +69,9 @@ class ModelConfig:
 
         if self.format != FORMAT:
             fail("format", "expected %r, got %r" % (FORMAT, self.format))
+        if self.version == 1:
+            fail("version", "version 1 file (mediators named ScaleMediator.<i>.layer1.*); "
+                 "convert it with tools/upgrade_model.py")
         if self.version != VERSION:
             fail("version", "expected %d, got %r" % (VERSION, self.version))
         if self.precision != "fp32":

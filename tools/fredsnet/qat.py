@@ -457,7 +457,7 @@ class QatNet(torch.nn.Module):
         head = self.model.get_submodule(p)
         ms, names, alphas = [], [], []
         for i, x in enumerate(feats):
-            n = "%s.ScaleMediator.%d" % (p, i)
+            n = "%s.ScaleMediator.%d.0" % (p, i)
             ms.append(self.wconv(n, x, act))
             names.append(n + ".layer1.4")
             alphas.append(head.alphas[i] if i else 1.0)

@@ -2,6 +2,7 @@
 """convert_checkpoint.py on synthetic checkpoints in both accepted formats."""
 
 import collections
+import hashlib
 import json
 import os
 import tempfile
@@ -61,13 +62,67 @@ class ConvertTest(unittest.TestCase):
         self.assertIn("unexpected: Decoder.FB2.block.0.conv_lg.wieght", r.stderr)
         self.assertFalse(os.path.exists(self.path("bad.st")))
 
-    def test_wrong_class_count_is_a_shape_error(self):
+    def test_kargs_class_count_must_match_the_tensors(self):
         model = FreDSNet(configs.get("tiny18"))
         torch.save(authors_checkpoint(model, 13, "resnet18"), self.path("c.pth"))
-        r = helpers.run_tool("convert_checkpoint.py", self.path("c.pth"), self.path("c.st"),
-                             "--config", "tiny18")
+        r = helpers.run_tool("convert_checkpoint.py", self.path("c.pth"), self.path("c.st"))
         self.assertEqual(r.returncode, 2)
-        self.assertIn("shape:      SemanticSegmentator.outSemanticConv.Conv.weight", r.stderr)
+        self.assertIn("kargs num_classes is 13 but the class conv has 14 outputs", r.stderr)
+
+    def test_kargs_backbone_must_match_the_tensors(self):
+        model = FreDSNet(configs.get("tiny18"))
+        torch.save(authors_checkpoint(model, 14, "resnet50"), self.path("b.pth"))
+        r = helpers.run_tool("convert_checkpoint.py", self.path("b.pth"), self.path("b.st"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("kargs backbone is 'resnet50' but the tensors are a resnet18", r.stderr)
+
+    def test_widths_and_classes_read_from_the_tensors(self):
+        cfg = configs.get("tiny50")  # 5 classes, bottleneck backbone, odd widths
+        torch.manual_seed(5)
+        model = FreDSNet(cfg)
+        torch.save(authors_checkpoint(model, 5, "resnet50"), self.path("w.pth"))
+        r = helpers.run_tool("convert_checkpoint.py", self.path("w.pth"), self.path("w.st"),
+                             "--input-size", "32x64")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        _, meta = safetensors_io.load(self.path("w.st"))
+        doc = json.loads(meta["panonav"])
+        want = cfg.to_dict()
+        for k in ("backbone", "stem_width", "stage_planes", "latent", "decoder_tail",
+                  "head_width", "num_classes", "class_names"):
+            self.assertEqual(doc[k], want[k], k)
+
+    def test_config_option_refuses_other_widths(self):
+        model = FreDSNet(configs.get("tiny18"))
+        torch.save(authors_checkpoint(model, 14, "resnet18"), self.path("o.pth"))
+        r = helpers.run_tool("convert_checkpoint.py", self.path("o.pth"), self.path("o.st"),
+                             "--config", "tiny34")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("not the --config architecture: backbone 'resnet18'", r.stderr)
+
+    def test_mixed_data_parallel_names_refused(self):
+        model = FreDSNet(configs.get("tiny18"))
+        sd = collections.OrderedDict(("module." + k if i % 2 else k, v)
+                                     for i, (k, v) in enumerate(model.state_dict().items()))
+        torch.save(sd, self.path("m.pth"))
+        r = helpers.run_tool("convert_checkpoint.py", self.path("m.pth"), self.path("m.st"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("mixes 'module.'-prefixed names", r.stderr)
+
+    def test_provenance_names_the_source(self):
+        model = FreDSNet(configs.get("tiny18"))
+        ckpt = authors_checkpoint(model, 14, "resnet18")
+        torch.save(ckpt, self.path("FreDSNet_weights.pth"))
+        r = helpers.run_tool("convert_checkpoint.py", self.path("FreDSNet_weights.pth"),
+                             self.path("p.st"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        _, meta = safetensors_io.load(self.path("p.st"))
+        prov = json.loads(meta["panonav.provenance"])
+        with open(self.path("FreDSNet_weights.pth"), "rb") as f:
+            digest = hashlib.sha256(f.read()).hexdigest()
+        self.assertEqual(prov["source"], "FreDSNet_weights.pth (sha256 %s)" % digest)
+        self.assertEqual(prov["layout"], "authors")
+        self.assertEqual(prov["kargs"], {"num_classes": 14, "backbone": "resnet18"})
+        self.assertEqual(prov["training_args"], {"lr": 1e-4, "batch_size": 4})
 
     def test_panonav_training_checkpoint(self):
         cfg = configs.get("tiny34")

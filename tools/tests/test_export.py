@@ -102,12 +102,12 @@ class UsedTensorsTest(unittest.TestCase):
             "Decoder.U1.0.layer1.4.Conv.weight": (16, 2, 1, 1),
             "Decoder.U2.0.layer1.0.Conv.weight": (4, 16, 1, 1),
             "Decoder.U2.2.block.0.bnaf2.1.weight": (4,),
-            "SemanticSegmentator.ScaleMediator.0.layer1.0.Conv.weight": (8, 32, 1, 1),
-            "SemanticSegmentator.ScaleMediator.4.layer1.4.bn.bias": (16,),
+            "SemanticSegmentator.ScaleMediator.0.0.layer1.0.Conv.weight": (8, 32, 1, 1),
+            "SemanticSegmentator.ScaleMediator.4.0.layer1.4.bn.bias": (16,),
             "SemanticSegmentator.alphas.4": (1,),
             "SemanticSegmentator.outSemanticConv.Conv.weight": (14, 16, 3, 3),
             "SemanticSegmentator.outSemanticConv.bn.running_var": (14,),
-            "DepthEstimator.ScaleMediator.2.layer1.0.prelu.weight": (2,),
+            "DepthEstimator.ScaleMediator.2.0.layer1.0.prelu.weight": (2,),
             "DepthEstimator.alphas.2": (1,),
             "DepthEstimator.outDepthConv.Conv.weight": (1, 16, 3, 3),
             "DepthEstimator.outDepthConv.Conv.bias": (1,),
@@ -119,7 +119,7 @@ class UsedTensorsTest(unittest.TestCase):
                        "DepthEstimator.outDepthConv.bn.weight",
                        "DepthEstimator.outDepthConv.prelu.weight",
                        "SemanticSegmentator.outSemanticConv.prelu.weight",
-                       "SemanticSegmentator.ScaleMediator.0.layer1.0.prelu.weight",
+                       "SemanticSegmentator.ScaleMediator.0.0.layer1.0.prelu.weight",
                        "Encoder.FB1.block.0.AF1.weight", "Encoder.FB1.block.0.AF2.weight",
                        "Encoder.FB1.block.0.conv_gg.inConv.2.weight",
                        "Encoder.FB1.block.0.conv_gg.midConv.2.weight",
@@ -143,7 +143,7 @@ class ExportFileTest(unittest.TestCase):
         self.assertTrue(all(a.dtype == np.float32 for a in arrays.values()))
         doc = json.loads(meta["panonav"])
         self.assertEqual(doc["format"], "panonav.fredsnet")
-        self.assertEqual(doc["version"], 1)
+        self.assertEqual(doc["version"], 2)
         self.assertEqual(doc["precision"], "fp32")
         self.assertEqual(doc["class_names"], ["class0", "class1", "class2", "class3", "class4"])
         self.assertEqual(doc["stage_planes"], [4, 8, 8, 16])

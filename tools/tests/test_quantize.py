@@ -55,7 +55,7 @@ def ranges_doc():
     }
 
 
-META = {"panonav": json.dumps({"format": "panonav.fredsnet", "version": 1, "precision": "fp32"})}
+META = {"panonav": json.dumps({"format": "panonav.fredsnet", "version": 2, "precision": "fp32"})}
 
 
 class FoldTest(unittest.TestCase):

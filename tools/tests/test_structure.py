@@ -41,7 +41,7 @@ class PublishedStructureTest(unittest.TestCase):
         for name in ("SemanticSegmentator.alphas.0",
                      "DepthEstimator.outDepthConv.bn.running_var",
                      "DepthEstimator.outDepthConv.prelu.weight",
-                     "SemanticSegmentator.ScaleMediator.4.layer1.2.prelu.weight",
+                     "SemanticSegmentator.ScaleMediator.4.0.layer1.2.prelu.weight",
                      "Encoder.convB1.layer1.0.bn.num_batches_tracked"):
             self.assertIn(name, self.sd)
 
@@ -55,9 +55,9 @@ class PublishedStructureTest(unittest.TestCase):
             "Encoder.convB4.layer1.4.Conv.weight": (1024, 512, 1, 1),
             "Decoder.U1.0.layer1.4.Conv.weight": (64, 64, 1, 1),
             "Decoder.U2.2.block.0.conv_gg.outConv.weight": (8, 4, 1, 1),
-            "SemanticSegmentator.ScaleMediator.0.layer1.0.Conv.weight": (256, 1024, 1, 1),
+            "SemanticSegmentator.ScaleMediator.0.0.layer1.0.Conv.weight": (256, 1024, 1, 1),
             "SemanticSegmentator.outSemanticConv.Conv.weight": (14, 128, 3, 3),
-            "DepthEstimator.ScaleMediator.2.layer1.4.Conv.weight": (128, 4, 1, 1),
+            "DepthEstimator.ScaleMediator.2.0.layer1.4.Conv.weight": (128, 4, 1, 1),
             "DepthEstimator.outDepthConv.Conv.weight": (1, 128, 3, 3),
         }
         for name, shape in expect.items():
