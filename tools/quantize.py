@@ -41,6 +41,7 @@
 """
 
 import argparse
+import hashlib
 import json
 import os
 import subprocess
@@ -53,6 +54,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fredsnet import qsim, safetensors_io  # noqa: E402
 
 BN_EPS = 1e-5
+PROVENANCE_KEY = "panonav.provenance"  # as fredsnet.export (which needs torch)
 BN_FIELDS = (".weight", ".bias", ".running_mean", ".running_var")
 
 
@@ -278,6 +280,26 @@ def run_qat(args, tensors, meta, ranges):
     return out, new_meta
 
 
+def provenance(args, meta, ranges) -> dict:
+    """The fp32 file's provenance, plus what this quantisation did (docs/MODEL_FORMAT.md)."""
+    doc = json.loads(meta[PROVENANCE_KEY]) if PROVENANCE_KEY in meta else {}
+    with open(args.model, "rb") as f:
+        parent = hashlib.sha256(f.read()).hexdigest()
+    calib = args.calib or args.ranges
+    doc.update({
+        "parent": "%s (sha256 %s)" % (os.path.basename(args.model), parent),
+        "quantisation": "post-training int8: per-channel weights, per-tensor activations from "
+                        "%s ranges over %s calibration frames (%s), depth head %s, spectral "
+                        "float islands%s" % (args.range, ranges.get("frames", "?"),
+                                             os.path.basename(os.path.normpath(calib)),
+                                             args.depth_head,
+                                             ", %d QAT steps" % args.qat_steps
+                                             if args.qat_steps else ""),
+        "tool": "tools/quantize.py --range %s --depth-head %s" % (args.range, args.depth_head),
+    })
+    return doc
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("model")
@@ -321,6 +343,7 @@ def main(argv=None):
         out, new_meta = run_qat(args, tensors, meta, ranges)
     else:
         out, new_meta = quantize(tensors, meta, ranges, args.range, args.depth_head)
+    new_meta[PROVENANCE_KEY] = json.dumps(provenance(args, meta, ranges), sort_keys=True)
     safetensors_io.save(args.out, out, new_meta)
     print("wrote %s: %d tensors, %d activations (%s ranges over %s frames%s)"
           % (args.out, len(out), len(ranges["activations"]), args.range,

@@ -14,6 +14,7 @@ N batches of 8 frames (momentum None); nothing else changes.
 """
 
 import argparse
+import json
 import os
 import sys
 
@@ -21,7 +22,7 @@ import numpy as np
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fredsnet import export, scenes  # noqa: E402
+from fredsnet import export, safetensors_io, scenes  # noqa: E402
 
 
 def batchnorms(model):
@@ -65,7 +66,11 @@ def main(argv):
         sys.exit("recompute_bn: %s has %dx%d frames, the model's input is %dx%d" %
                  (args.data, data.size[1], data.size[0], model.cfg.input_w, model.cfg.input_h))
     n = recompute(model, data, args.batches)
-    tensors = export.export(model, args.out)
+    _, meta = safetensors_io.load(args.model)
+    prov = json.loads(meta.get(export.PROVENANCE_KEY, "{}"))
+    prov["batchnorm"] = ("running statistics recomputed over %d batches of %s in inference mode "
+                         "(tools/recompute_bn.py)" % (args.batches, os.path.normpath(args.data)))
+    tensors = export.export(model, args.out, prov)
     print("recompute_bn: %d BatchNorm layers over %d batches; wrote %s (%d tensors)" %
           (n, args.batches, args.out, tensors))
 

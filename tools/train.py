@@ -256,7 +256,14 @@ def main(argv):
         model.eval()
         if args.export_size:
             model.cfg.input_h, model.cfg.input_w = args.export_size
-        n = export.export(model, args.export)
+        n = export.export(model, args.export, {
+            "source": "trained by tools/train.py",
+            "data": ", ".join(os.path.normpath(d) for d in str(args.data).split(",")),
+            "recipe": "config %s, %d of %d steps, batch %d, lr %g, dropout %s%s" % (
+                args.config or "of --init", step, args.steps, args.batch, args.lr,
+                "0.5" if args.dropout is None else "%g" % args.dropout,
+                ", from %s" % os.path.basename(args.init) if args.init else ""),
+            "tool": "tools/train.py"})
         print("train: wrote %s (%d tensors, input %dx%d)" % (args.export, n, model.cfg.input_w,
                                                             model.cfg.input_h), flush=True)
 
