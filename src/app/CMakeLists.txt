@@ -32,9 +32,36 @@ if(TARGET panonav_libcamera)
   target_compile_definitions(panonav_daemon PRIVATE PANONAV_HAVE_LIBCAMERA)
 endif()
 
-add_executable(panonav_cli main.cpp cli_args.cpp cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp cmd_eval.cpp
-               cmd_record.cpp cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp fma_peak.cpp
-               int8_peak.cpp)
+add_executable(panonav_cli main.cpp cli_args.cpp cli_help.cpp command_specs.cpp json_text.cpp
+               cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp cmd_eval.cpp cmd_record.cpp
+               cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp cmd_inspect.cpp cmd_version.cpp
+               fma_peak.cpp int8_peak.cpp)
+# What `panonav --version` reports, on its one source file only (a new version recompiles
+# that file alone). No path and no git state: two builds of one tree print the same.
+set(panonav_feature_yaml 0)
+if(yaml-cpp_FOUND)
+  set(panonav_feature_yaml 1)
+endif()
+set(panonav_feature_libcamera 0)
+if(TARGET panonav_libcamera)
+  set(panonav_feature_libcamera 1)
+endif()
+set(panonav_feature_systemd 0)
+if(PANONAV_WITH_SYSTEMD)
+  set(panonav_feature_systemd 1)
+endif()
+set(panonav_feature_image_io 0)
+if(PANONAV_WITH_IMAGE_IO)
+  set(panonav_feature_image_io 1)
+endif()
+set_property(SOURCE cmd_version.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  PANONAV_VERSION="${PROJECT_VERSION}"
+  PANONAV_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  PANONAV_BUILD_TYPE="$<CONFIG>"
+  PANONAV_FEATURE_IMAGE_IO=${panonav_feature_image_io}
+  PANONAV_FEATURE_YAML=${panonav_feature_yaml}
+  PANONAV_FEATURE_LIBCAMERA=${panonav_feature_libcamera}
+  PANONAV_FEATURE_SYSTEMD=${panonav_feature_systemd})
 set_target_properties(panonav_cli PROPERTIES OUTPUT_NAME panonav
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(panonav_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/platform)

@@ -2,47 +2,136 @@
 #include "app/cli_args.hpp"
 
 #include <charconv>
+#include <cstddef>
 
 namespace panonav::app {
+namespace {
 
-Result<Args> Args::parse(int argc, char** argv, int first, const std::set<std::string>& valued,
-                         const std::set<std::string>& flags) {
+std::string dashed(std::string_view name) {
+  return "--" + std::string(name);
+}
+
+Result<int> parse_int(const OptionSpec& o, std::string_view s) {
+  int v = 0;
+  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || v < o.min || v > o.max) {
+    return invalid_argument(dashed(o.name) + " must be an integer in " + std::to_string(o.min) +
+                            ".." + std::to_string(o.max) + ", got '" + std::string(s) + "'");
+  }
+  return v;
+}
+
+std::size_t required_operands(const CommandSpec& spec) {
+  std::size_t n = 0;
+  for (const OperandSpec& op : spec.operands) n += op.optional ? 0 : 1;
+  return n;
+}
+
+}  // namespace
+
+const OptionSpec* CommandSpec::find(std::string_view option) const {
+  for (const OptionSpec& o : options) {
+    if (o.name == option) return &o;
+  }
+  return nullptr;
+}
+
+Result<Args> Args::parse(int argc, char** argv, int first, const CommandSpec& spec) {
   Args a;
+  a.spec_ = &spec;
   for (int i = first; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0 || arg == "--") {
-      a.positional_.push_back(arg);
+    const std::string_view arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      a.help_ = true;
+      return a;
+    }
+    if (!arg.starts_with("--") || arg == "--") {
+      a.positional_.emplace_back(arg);
       continue;
     }
-    const std::string name = arg.substr(2);
-    if (flags.count(name)) {
-      a.flags_.insert(name);
-    } else if (valued.count(name)) {
-      if (i + 1 >= argc) return invalid_argument("option --" + name + " needs a value");
-      a.values_[name] = argv[++i];
+    // --name=value is the same as --name value; only the first '=' splits.
+    const std::size_t eq = arg.find('=');
+    const std::string_view name = arg.substr(2, eq == std::string_view::npos ? arg.npos : eq - 2);
+    const OptionSpec* o = spec.find(name);
+    if (o == nullptr) return invalid_argument("unknown option " + dashed(name));
+    std::string value;
+    if (o->is_flag()) {
+      if (eq != std::string_view::npos) {
+        return invalid_argument("option " + dashed(name) + " takes no value");
+      }
+    } else if (eq != std::string_view::npos) {
+      value = std::string(arg.substr(eq + 1));
+      if (value.empty()) return invalid_argument("option " + dashed(name) + " needs a value");
     } else {
-      return invalid_argument("unknown option --" + name);
+      if (i + 1 >= argc) return invalid_argument("option " + dashed(name) + " needs a value");
+      value = argv[++i];
     }
+    auto& slot = a.values_[std::string(name)];
+    // A second value would otherwise silently win over the first: say so instead.
+    if (!slot.empty() && !o->repeatable) {
+      return invalid_argument("option " + dashed(name) + " is given more than once");
+    }
+    slot.push_back(std::move(value));
   }
   return a;
 }
 
-std::string Args::get(const std::string& name, const std::string& fallback) const {
-  auto it = values_.find(name);
-  return it == values_.end() ? fallback : it->second;
+Status Args::check_usage() const {
+  const std::size_t lo = required_operands(*spec_);
+  const std::size_t hi = spec_->operands.size();
+  if (positional_.size() < lo || positional_.size() > hi) {
+    if (positional_.size() > hi) {
+      return invalid_argument("unexpected operand '" + positional_[hi] + "'");
+    }
+    return invalid_argument("missing operand " +
+                            std::string(spec_->operands[positional_.size()].name));
+  }
+  for (const OptionSpec& o : spec_->options) {
+    if (o.required && !has(o.name)) return invalid_argument("missing option " + dashed(o.name));
+  }
+  return Status::ok();
 }
 
-Result<int> Args::get_int(const std::string& name, int fallback, int lo, int hi) const {
+bool Args::flag(std::string_view name) const {
+  return has(name);
+}
+
+bool Args::has(std::string_view name) const {
+  return values_.find(name) != values_.end();
+}
+
+std::string Args::get(std::string_view name) const {
   auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
-  int v = 0;
-  const std::string& s = it->second;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size() || v < lo || v > hi) {
-    return invalid_argument("--" + name + " must be an integer in " + std::to_string(lo) + ".." +
-                            std::to_string(hi) + ", got '" + s + "'");
+  if (it != values_.end()) return it->second.back();
+  const OptionSpec* o = spec_->find(name);
+  return o == nullptr ? std::string() : std::string(o->fallback);
+}
+
+std::vector<std::string> Args::get_all(std::string_view name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
+}
+
+Result<int> Args::get_int(std::string_view name) const {
+  const OptionSpec* o = spec_->find(name);
+  if (o == nullptr || !o->is_integer()) {
+    return internal_error(dashed(name) + " is not an integer option of '" +
+                          std::string(spec_->name) + "'");
   }
-  return v;
+  auto it = values_.find(name);
+  if (it != values_.end()) return parse_int(*o, it->second.back());
+  if (o->fallback.empty()) return internal_error(dashed(name) + " has no default");
+  return parse_int(*o, o->fallback);
+}
+
+Result<int> Args::get_int_or(std::string_view name, int fallback) const {
+  const OptionSpec* o = spec_->find(name);
+  if (o == nullptr || !o->is_integer()) {
+    return internal_error(dashed(name) + " is not an integer option of '" +
+                          std::string(spec_->name) + "'");
+  }
+  auto it = values_.find(name);
+  return it == values_.end() ? Result<int>(fallback) : parse_int(*o, it->second.back());
 }
 
 }  // namespace panonav::app

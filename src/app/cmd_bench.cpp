@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// `panonav bench MODEL [--threads N] [--frames K] [--json]`: per-layer and total time, MACs,
-// GMAC/s and memory of the engine on a fixed synthetic input.
+// `panonav bench MODEL [--threads N] [--frames K] [--isa NAME] [--peak] [--json]`: per-layer and
+// total time, MACs, GMAC/s and memory of the engine on a fixed synthetic input.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -46,21 +46,16 @@ double measure_peak(int threads, const char** name, One one) {
 
 }  // namespace
 
-int cmd_bench(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"threads", "frames", "isa"}, {"json", "peak"});
-  if (!args) return fail(args.status());
-  if (args->positional().size() != 1) {
-    return usage("panonav bench MODEL [--threads N] [--frames K] [--isa NAME] [--peak] [--json]");
-  }
-  auto threads = args->get_int("threads", 1, 1, 256);
-  auto frames = args->get_int("frames", 3, 1, 100000);
+int cmd_bench(const Args& args) {
+  auto threads = args.get_int("threads");
+  auto frames = args.get_int("frames");
   if (!threads) return fail(threads.status());
   if (!frames) return fail(frames.status());
-  auto model = Model::load(args->positional()[0]);
+  auto model = Model::load(args.positional()[0]);
   if (!model) return fail(model.status());
   EngineOptions opts;
   opts.threads = *threads;
-  opts.isa = args->get("isa", "");
+  opts.isa = args.get("isa");
   opts.profile = true;
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());
@@ -94,7 +89,7 @@ int cmd_bench(int argc, char** argv) {
   const char* peak_isa = "";
   const char* int8_peak_insn = "";
   double peak = 0.0, int8_peak = 0.0;
-  if (args->flag("peak")) {
+  if (args.flag("peak")) {
     peak = measure_peak(engine->threads(), &peak_isa,
                         [](const char** n) { return measure_fp32_peak_gmacs(0.5, n); });
     auto isa = kernels::parse_isa(engine->isa_name());
@@ -118,7 +113,7 @@ int cmd_bench(int argc, char** argv) {
   const double s8_gmac = s8 == kinds.end() ? 0.0 : static_cast<double>(s8->second.macs) * 1e-9;
   const double s8_gmacs = s8_gmac / (median * 1e-3);
 
-  if (args->flag("json")) {
+  if (args.flag("json")) {
     std::printf(
         "{\"ms_per_frame\": %.3f, \"ms_min\": %.3f, \"ms_max\": %.3f, "
         "\"gmac_per_frame\": %.4f, \"gmac_per_s\": %.3f, \"arena_bytes\": %zu, "
@@ -147,7 +142,7 @@ int cmd_bench(int argc, char** argv) {
     return 0;
   }
 
-  std::printf("model        %s (%dx%d, %s)\n", args->positional()[0].c_str(), cfg.input_w,
+  std::printf("model        %s (%dx%d, %s)\n", args.positional()[0].c_str(), cfg.input_w,
               cfg.input_h, cfg.precision.c_str());
   std::printf("engine       %d thread(s), %s kernels\n", engine->threads(), engine->isa_name());
   std::printf("time         %.2f ms/frame median of %d (min %.2f, max %.2f)\n", median, *frames,

@@ -19,9 +19,6 @@
 namespace panonav::app {
 namespace {
 
-constexpr const char* kUsage =
-    "panonav calibrate MODEL DIR --out RANGES.json [--limit N] [--threads N]";
-
 std::string quoted(const std::string& s) {
   std::string out = "\"";
   for (const char ch : s) {
@@ -40,19 +37,16 @@ std::string number(double v) {
 
 }  // namespace
 
-int cmd_calibrate(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"out", "limit", "threads"}, {});
-  if (!args) return fail(args.status());
-  if (args->positional().size() != 2 || !args->has("out")) return usage(kUsage);
-  auto threads = args->get_int("threads", 1, 1, 256);
+int cmd_calibrate(const Args& args) {
+  auto threads = args.get_int("threads");
   if (!threads) return fail(threads.status());
-  auto limit = args->get_int("limit", 0, 1, 100000000);
+  auto limit = args.get_int_or("limit", 0);  // 0: every scene
   if (!limit) return fail(limit.status());
-  const std::string& model_path = args->positional()[0];
-  const std::string& dir = args->positional()[1];
-  const std::string out_path = args->get("out", "");
+  const std::string& model_path = args.positional()[0];
+  const std::string& dir = args.positional()[1];
+  const std::string out_path = args.get("out");
 
-  auto scenes = eval::list_scenes(dir, args->has("limit") ? static_cast<std::size_t>(*limit) : 0);
+  auto scenes = eval::list_scenes(dir, static_cast<std::size_t>(*limit));
   if (!scenes) return fail(scenes.status());
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// `panonav eval MODEL DIR [--json] [--threads N] [--limit N] [--sectors-config FILE]`: runs the
-// engine over every scene of a panonav-scenegen folder and reports depth, semantic and
-// free-space sector accuracy against the scenes' exact ground truth (docs/EVAL.md).
+// `panonav eval MODEL DIR [--json] [--threads N] [--limit N] [--sectors-config FILE]
+// [--isa NAME]`: runs the engine over every scene of a panonav-scenegen folder and reports
+// depth, semantic and free-space sector accuracy against the scenes' exact ground truth
+// (docs/EVAL.md).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,10 +22,6 @@
 
 namespace panonav::app {
 namespace {
-
-constexpr const char* kUsage =
-    "panonav eval MODEL DIR [--json] [--threads N] [--limit N] [--sectors-config FILE] "
-    "[--isa NAME]";
 
 // The sector options the truth was computed with and the mount come from each scene's JSON;
 // a config file that also sets them would make prediction and truth disagree by construction.
@@ -275,26 +272,23 @@ void print_table(const Run& r, const std::string& model_path, const std::string&
 
 }  // namespace
 
-int cmd_eval(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"threads", "limit", "sectors-config", "isa"}, {"json"});
-  if (!args) return fail(args.status());
-  if (args->positional().size() != 2) return usage(kUsage);
-  auto threads = args->get_int("threads", 1, 1, 256);
+int cmd_eval(const Args& args) {
+  auto threads = args.get_int("threads");
   if (!threads) return fail(threads.status());
-  auto limit = args->get_int("limit", 0, 1, 100000000);
+  auto limit = args.get_int_or("limit", 0);  // 0: every scene
   if (!limit) return fail(limit.status());
-  const std::string& model_path = args->positional()[0];
-  const std::string& dir = args->positional()[1];
+  const std::string& model_path = args.positional()[0];
+  const std::string& dir = args.positional()[1];
 
   nav::FreeSpaceOptions base;
-  if (args->has("sectors-config")) {
-    const std::string path = args->get("sectors-config", "");
+  if (args.has("sectors-config")) {
+    const std::string path = args.get("sectors-config");
     auto parsed = nav::read_free_space_config(path);
     if (!parsed) return fail(parsed.status());
     if (Status s = check_sectors_config(*parsed, path); !s) return fail(s);
     base = *parsed;
   }
-  auto scenes = eval::list_scenes(dir, args->has("limit") ? static_cast<std::size_t>(*limit) : 0);
+  auto scenes = eval::list_scenes(dir, static_cast<std::size_t>(*limit));
   if (!scenes) return fail(scenes.status());
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
@@ -304,13 +298,13 @@ int cmd_eval(int argc, char** argv) {
 
   EngineOptions opts;
   opts.threads = *threads;
-  opts.isa = args->get("isa", "");
+  opts.isa = args.get("isa");
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());
   Evaluator evaluator(*engine, cfg, base);
   auto run = evaluator.run(*scenes, *floor);
   if (!run) return fail(run.status());
-  if (args->flag("json")) {
+  if (args.flag("json")) {
     print_json(*run, model_path, dir, cfg, *engine);
   } else {
     print_table(*run, model_path, dir, cfg, *engine);

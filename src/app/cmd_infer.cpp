@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// `panonav infer MODEL IMAGE --out DIR [--threads N]`: one panorama through the engine, writing
-// DIR/depth.npy (H x W, metres), DIR/logits.npy (C x H x W, as the network outputs them),
-// DIR/labels.png (class ids), DIR/depth.png (colour map) and DIR/semantic.png (class colours).
+// `panonav infer MODEL IMAGE --out DIR [--threads N] [--isa NAME] [--resize FILTER]`: one panorama
+// through the engine, writing DIR/depth.npy (H x W, metres), DIR/logits.npy (C x H x W, as the
+// network outputs them), DIR/labels.png (class ids), DIR/depth.png (colour map) and
+// DIR/semantic.png (class colours).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -66,21 +67,14 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
 
 }  // namespace
 
-int cmd_infer(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"out", "threads", "isa", "resize"}, {});
-  if (!args) return fail(args.status());
-  if (args->positional().size() != 2 || !args->has("out")) {
-    return usage(
-        "panonav infer MODEL IMAGE --out DIR [--threads N] [--isa NAME] "
-        "[--resize bicubic|bilinear|area]");
-  }
-  auto threads = args->get_int("threads", 1, 1, 256);
+int cmd_infer(const Args& args) {
+  auto threads = args.get_int("threads");
   if (!threads) return fail(threads.status());
-  auto filter = parse_filter(args->get("resize", "bicubic"));
+  auto filter = parse_filter(args.get("resize"));
   if (!filter) return fail(filter.status());
-  const std::string& model_path = args->positional()[0];
-  const std::string& image_path = args->positional()[1];
-  const std::string dir = args->get("out", "");
+  const std::string& model_path = args.positional()[0];
+  const std::string& image_path = args.positional()[1];
+  const std::string dir = args.get("out");
 
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
@@ -104,7 +98,7 @@ int cmd_infer(int argc, char** argv) {
 
   EngineOptions opts;
   opts.threads = *threads;
-  opts.isa = args->get("isa", "");
+  opts.isa = args.get("isa");
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());
   InferenceOutputs out;

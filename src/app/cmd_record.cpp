@@ -17,9 +17,6 @@
 namespace panonav::app {
 namespace {
 
-constexpr const char* kRecordUsage =
-    "panonav record --device /dev/videoN --frames K --out FILE "
-    "[--format yuyv|nv12|rgb24|mjpeg] [--width W --height H] [--buffers N]";
 // Short waits, so that Ctrl-C (whose EINTR the camera retries) ends the loop promptly; a camera
 // that fails this many waits in a row (10 s of nothing) is given up on.
 constexpr std::chrono::milliseconds kFrameTimeout{200};
@@ -33,14 +30,14 @@ void on_interrupt(int) {
 
 Result<V4l2CameraOptions> camera_options(const Args& args) {
   V4l2CameraOptions o;
-  o.device = args.get("device", "");
-  const std::string format = args.get("format", "yuyv");
+  o.device = args.get("device");
+  const std::string format = args.get("format");
   if (!parse_pixel_format(format.c_str(), &o.format)) {
     return invalid_argument("--format '" + format + "': use yuyv, nv12, rgb24 or mjpeg");
   }
-  PANONAV_ASSIGN_OR_RETURN(o.width, args.get_int("width", 640, 1, 16384));
-  PANONAV_ASSIGN_OR_RETURN(o.height, args.get_int("height", 480, 1, 16384));
-  PANONAV_ASSIGN_OR_RETURN(o.buffers, args.get_int("buffers", 4, 2, V4l2Camera::kMaxBuffers));
+  PANONAV_ASSIGN_OR_RETURN(o.width, args.get_int("width"));
+  PANONAV_ASSIGN_OR_RETURN(o.height, args.get_int("height"));
+  PANONAV_ASSIGN_OR_RETURN(o.buffers, args.get_int("buffers"));
   return o;
 }
 
@@ -73,20 +70,13 @@ Status capture(Camera& camera, replay::RecordingWriter& writer, int frames,
 
 }  // namespace
 
-int cmd_record(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2,
-                          {"device", "frames", "out", "format", "width", "height", "buffers"}, {});
-  if (!args) return fail(args.status());
-  if (!args->positional().empty() || !args->has("device") || !args->has("frames") ||
-      !args->has("out")) {
-    return usage(kRecordUsage);
-  }
-  auto frames = args->get_int("frames", 0, 1, 1000000000);
+int cmd_record(const Args& args) {
+  auto frames = args.get_int("frames");
   if (!frames) return fail(frames.status());
-  auto options = camera_options(*args);
+  auto options = camera_options(args);
   if (!options) return fail(options.status());
   const std::string device = options->device;
-  const std::string out = args->get("out", "");
+  const std::string out = args.get("out");
 
   auto camera = V4l2Camera::create(*options);
   if (!camera) return fail(camera.status());

@@ -33,12 +33,9 @@
 namespace panonav::app {
 namespace {
 
-constexpr const char* kUsage =
-    "panonav replay [--model MODEL] [--frames DIR] --out OUTDIR [--threads N] [--config FILE]";
 // The int8 demo model: within issue 9's accuracy budget of its fp32 weights
 // (models/demo-lite.safetensors, docs/QUANTISATION.md), so it is what the main job runs.
 constexpr const char* kDefaultModel = "models/demo-lite-int8.safetensors";
-constexpr const char* kDefaultFrames = "data/scenes";
 // Replayed frames are stamped as if they came at 30 frames per second.
 constexpr std::uint64_t kFrameNs = 33333333;
 
@@ -48,7 +45,7 @@ bool exists(const std::string& p) {
 }
 
 Result<std::string> resolve_model(const Args& args, const std::optional<DaemonConfig>& config) {
-  if (args.has("model")) return args.get("model", "");
+  if (args.has("model")) return args.get("model");
   if (config && config->model.path != ModelConfig().path) return config->model.path;
   for (const char* root : {".", PANONAV_SOURCE_DIR}) {
     const std::string p = std::string(root) + "/" + kDefaultModel;
@@ -228,24 +225,21 @@ class Replayer {
 
 }  // namespace
 
-int cmd_replay(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"model", "frames", "out", "threads", "config"}, {});
-  if (!args) return fail(args.status());
-  if (!args->positional().empty() || !args->has("out")) return usage(kUsage);
+int cmd_replay(const Args& args) {
   std::optional<DaemonConfig> config;
-  if (args->has("config")) {
-    auto c = read_daemon_config(args->get("config", ""));
+  if (args.has("config")) {
+    auto c = read_daemon_config(args.get("config"));
     if (!c) return fail(c.status());
     config = std::move(*c);
   }
   const DaemonConfig settings = config ? *config : DaemonConfig{};
-  auto threads = args->get_int("threads", settings.model.threads, 1, 256);
+  auto threads = args.get_int_or("threads", settings.model.threads);
   if (!threads) return fail(threads.status());
-  auto model_path = resolve_model(*args, config);
+  auto model_path = resolve_model(args, config);
   if (!model_path) return fail(model_path.status());
-  auto frames = list_replay_frames(args->get("frames", kDefaultFrames));
+  auto frames = list_replay_frames(args.get("frames"));
   if (!frames) return fail(frames.status());
-  const std::string out = args->get("out", "");
+  const std::string out = args.get("out");
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) return fail(io_error("cannot create output folder '" + out + "': " + ec.message()));
@@ -269,9 +263,8 @@ int cmd_replay(int argc, char** argv) {
   CanScanSender sender(*bus, so);
 
   std::printf("replay: %zu frames from %s, model %s (%dx%d, %d thread(s), %s)\n", frames->size(),
-              args->get("frames", kDefaultFrames).c_str(), model_path->c_str(),
-              model->config().input_w, model->config().input_h, engine->threads(),
-              engine->isa_name());
+              args.get("frames").c_str(), model_path->c_str(), model->config().input_w,
+              model->config().input_h, engine->threads(), engine->isa_name());
   Replayer replayer(*engine, settings.free_space, sender, out);
   for (std::size_t i = 0; i < frames->size(); ++i) {
     const Status s = replayer.frame(i, (*frames)[i]);

@@ -27,8 +27,6 @@
 namespace panonav::app {
 namespace {
 
-constexpr const char* kUsage = "panonav run --config FILE [--check]";
-
 PipelineOptions pipeline_options(const DaemonConfig& c) {
   PipelineOptions o;
   o.camera_timeout = std::chrono::milliseconds(c.camera.timeout_ms);
@@ -59,14 +57,11 @@ Status check_precision(const DaemonConfig& c, const Model& model) {
 
 }  // namespace
 
-int cmd_run(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"config"}, {"check"});
-  if (!args) return fail(args.status());
-  if (!args->positional().empty() || !args->has("config")) return usage(kUsage);
-  auto config = read_daemon_config(args->get("config", ""));
+int cmd_run(const Args& args) {
+  auto config = read_daemon_config(args.get("config"));
   if (!config) return fail(config.status());
-  if (args->flag("check")) {
-    std::printf("%s: configuration OK\n", args->get("config", "").c_str());
+  if (args.flag("check")) {
+    std::printf("%s: configuration OK\n", args.get("config").c_str());
     return 0;
   }
 

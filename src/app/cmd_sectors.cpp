@@ -85,19 +85,14 @@ void print_table(const SectorScan& scan) {
 
 }  // namespace
 
-int cmd_sectors(int argc, char** argv) {
-  auto args = Args::parse(argc, argv, 2, {"config", "plot"}, {"json"});
-  if (!args) return fail(args.status());
-  if (args->positional().size() != 2) {
-    return usage("panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]");
-  }
+int cmd_sectors(const Args& args) {
   nav::FreeSpaceOptions options;
-  if (args->has("config")) {
-    auto parsed = nav::read_free_space_config(args->get("config", ""));
+  if (args.has("config")) {
+    auto parsed = nav::read_free_space_config(args.get("config"));
     if (!parsed) return fail(parsed.status());
     options = *parsed;
   }
-  auto in = load(args->positional()[0], args->positional()[1]);
+  auto in = load(args.positional()[0], args.positional()[1]);
   if (!in) return fail(in.status());
   auto fs = nav::FreeSpace::create(options, in->width, in->height);
   if (!fs) return fail(fs.status());
@@ -106,16 +101,16 @@ int cmd_sectors(int argc, char** argv) {
   const Status s = fs->compute({in->depth.data(), in->width, in->height, w},
                                {in->labels.data(), in->width, in->height, w}, scan);
   if (!s.is_ok()) return fail(s);
-  if (args->has("plot")) {
+  if (args.has("plot")) {
     constexpr int kPlotSize = 512;
     auto image = vision::RgbImage::create(kPlotSize, kPlotSize);
     if (!image) return fail(image.status());
     const Status drawn = nav::draw_polar_plot(scan, options.max_range_m, image->mutable_view());
     if (!drawn.is_ok()) return fail(drawn);
-    const Status written = replay::write_png_rgb(args->get("plot", ""), image->view());
+    const Status written = replay::write_png_rgb(args.get("plot"), image->view());
     if (!written.is_ok()) return fail(written);
   }
-  if (args->flag("json")) {
+  if (args.flag("json")) {
     print_json(scan);
   } else {
     print_table(scan);

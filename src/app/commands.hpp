@@ -1,23 +1,28 @@
 // SPDX-License-Identifier: Apache-2.0
-// The subcommands of the panonav program; each returns the process exit code.
+// The subcommands of the panonav program; each returns the process exit code. main.cpp has
+// parsed their arguments against their entry of command_specs() and checked the operand count
+// and the required options (Args::check_usage), so a command reads them without re-checking.
 #pragma once
 
+#include "app/cli_args.hpp"
 #include "panonav/status.hpp"
 
 namespace panonav::app {
 
-int cmd_infer(int argc, char** argv);
-int cmd_bench(int argc, char** argv);
-int cmd_sectors(int argc, char** argv);
-int cmd_eval(int argc, char** argv);
-int cmd_record(int argc, char** argv);
-int cmd_replay(int argc, char** argv);
-int cmd_run(int argc, char** argv);
-int cmd_calibrate(int argc, char** argv);
+int cmd_infer(const Args& args);
+int cmd_bench(const Args& args);
+int cmd_sectors(const Args& args);
+int cmd_eval(const Args& args);
+int cmd_calibrate(const Args& args);
+int cmd_inspect(const Args& args);
+int cmd_record(const Args& args);
+int cmd_replay(const Args& args);
+int cmd_run(const Args& args);
+int cmd_version(const Args& args);
 
 // Prints "panonav: <status>" to stderr and returns 1.
 int fail(const Status& status);
-// Prints "usage: <text>" to stderr and returns 2.
-int usage(const char* text);
+// Prints "panonav: <why>" and the command's usage line to stderr and returns 2.
+int usage_error(const Status& why, const CommandSpec& spec);
 
 }  // namespace panonav::app

@@ -1,8 +1,11 @@
 # The program's own tests need it built, with image I/O.
 if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
-  panonav_add_test(cli_test cli_test.cpp)
+  # The command table is compiled in, so that the help tests check every option it declares.
+  panonav_add_test(cli_test cli_test.cpp ${PROJECT_SOURCE_DIR}/src/app/command_specs.cpp
+                   ${PROJECT_SOURCE_DIR}/src/app/cli_args.cpp)
   target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
-  target_compile_definitions(cli_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
+  target_compile_definitions(cli_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>"
+                             PANONAV_TEST_PROJECT_VERSION="${PROJECT_VERSION}")
   add_dependencies(cli_test panonav_cli)
 endif()
 if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
@@ -13,3 +16,6 @@ endif()
 # The int8 peak loops of `panonav bench --peak` (no program, no image I/O needed).
 panonav_add_test(int8_peak_test int8_peak_test.cpp ${PROJECT_SOURCE_DIR}/src/app/int8_peak.cpp
                  LINK panonav_kernels panonav_base)
+# The option parser on its own: spellings, repeats, defaults, ranges, usage checks.
+panonav_add_test(cli_args_test cli_args_test.cpp ${PROJECT_SOURCE_DIR}/src/app/cli_args.cpp
+                 LINK panonav_base)

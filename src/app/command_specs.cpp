@@ -1,0 +1,241 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "app/command_specs.hpp"
+
+#include "linux/v4l2_camera.hpp"
+
+namespace panonav::app {
+namespace {
+
+// Options several commands share, spelled once so that they read the same everywhere.
+constexpr OptionSpec kThreads{.name = "threads",
+                              .value = "N",
+                              .help = "engine threads, including the calling one",
+                              .fallback = "1",
+                              .min = 1,
+                              .max = 256};
+constexpr OptionSpec kIsa{.name = "isa",
+                          .value = "NAME",
+                          .help = "kernels to run: scalar, avx2, avx512 or neon",
+                          .default_note = "$PANONAV_ISA, else the best this CPU runs"};
+constexpr OptionSpec kJson{.name = "json", .value = "", .help = "print one JSON object instead"};
+constexpr OptionSpec kLimit{.name = "limit",
+                            .value = "N",
+                            .help = "use only the first N scenes (in name order)",
+                            .default_note = "every scene",
+                            .min = 1,
+                            .max = 100000000};
+
+constexpr OperandSpec kModel{.name = "MODEL",
+                             .help = "a panonav model file (.safetensors, fp32 or int8)"};
+constexpr OperandSpec kScenes{.name = "DIR", .help = "a panonav-scenegen folder of scenes"};
+
+constexpr OperandSpec kInferOperands[] = {
+    kModel, {.name = "IMAGE", .help = "an equirectangular panorama (PNG or JPEG), any size"}};
+constexpr OptionSpec kInferOptions[] = {
+    {.name = "out",
+     .value = "DIR",
+     .help = "output folder (created): depth.npy, logits.npy, labels.png, depth.png, semantic.png",
+     .required = true},
+    kThreads,
+    kIsa,
+    {.name = "resize",
+     .value = "bicubic|bilinear|area",
+     .help = "filter that scales the image to the model's input size",
+     .fallback = "bicubic"},
+};
+
+constexpr OperandSpec kBenchOperands[] = {kModel};
+constexpr OptionSpec kBenchOptions[] = {
+    kThreads,
+    {.name = "frames",
+     .value = "K",
+     .help = "timed frames (after one warm-up frame); the median is reported",
+     .fallback = "3",
+     .min = 1,
+     .max = 100000},
+    kIsa,
+    {.name = "peak",
+     .value = "",
+     .help =
+         "also measure this machine's fp32 FMA and int8 dot-product peaks (takes about a second)"},
+    kJson,
+};
+
+constexpr OperandSpec kSectorsOperands[] = {
+    {.name = "DEPTH.npy", .help = "an H x W float32 depth map in metres"},
+    {.name = "LABELS.png", .help = "a grey image of class ids, the same size"}};
+constexpr OptionSpec kSectorsOptions[] = {
+    {.name = "config",
+     .value = "FILE",
+     .help = "free-space options file (docs/SECTORS.md)",
+     .default_note = "the built-in options"},
+    kJson,
+    {.name = "plot", .value = "FILE.png", .help = "also draw the scan seen from above"},
+};
+
+constexpr OperandSpec kEvalOperands[] = {kModel, kScenes};
+constexpr OptionSpec kEvalOptions[] = {
+    kJson,
+    kThreads,
+    kLimit,
+    {.name = "sectors-config",
+     .value = "FILE",
+     .help = "free-space options file; the camera and sector keys come from each scene",
+     .default_note = "the built-in options"},
+    kIsa,
+};
+
+constexpr OperandSpec kCalibrateOperands[] = {kModel, kScenes};
+constexpr OptionSpec kCalibrateOptions[] = {
+    {.name = "out",
+     .value = "RANGES.json",
+     .help = "where to write the ranges, for tools/quantize.py",
+     .required = true},
+    kLimit,
+    kThreads,
+};
+
+constexpr OptionSpec kRecordOptions[] = {
+    {.name = "device", .value = "/dev/videoN", .help = "the V4L2 camera", .required = true},
+    {.name = "frames",
+     .value = "K",
+     .help = "frames to record; Ctrl-C ends early with a complete file",
+     .min = 1,
+     .max = 1000000000,
+     .required = true},
+    {.name = "out", .value = "FILE", .help = "the recording to write", .required = true},
+    {.name = "format",
+     .value = "yuyv|nv12|rgb24|mjpeg",
+     .help = "pixel format asked of the camera",
+     .fallback = "yuyv"},
+    {.name = "width",
+     .value = "W",
+     .help = "frame width asked of the camera",
+     .fallback = "640",
+     .min = 1,
+     .max = 16384},
+    {.name = "height",
+     .value = "H",
+     .help = "frame height asked of the camera",
+     .fallback = "480",
+     .min = 1,
+     .max = 16384},
+    {.name = "buffers",
+     .value = "N",
+     .help = "driver buffers",
+     .fallback = "4",
+     .min = 2,
+     .max = V4l2Camera::kMaxBuffers},
+};
+
+constexpr OptionSpec kReplayOptions[] = {
+    {.name = "out",
+     .value = "OUTDIR",
+     .help = "output folder (created): can.log and NNNNNN_overlay.png",
+     .required = true},
+    {.name = "model",
+     .value = "MODEL",
+     .help = "the model file",
+     .default_note = "the configuration's model.path, else models/demo-lite-int8.safetensors"},
+    {.name = "frames",
+     .value = "DIR",
+     .help = "folder of frames (images, with scene JSON where there is ground truth)",
+     .fallback = "data/scenes"},
+    {.name = "threads",
+     .value = "N",
+     .help = "engine threads, including the calling one",
+     .default_note = "the configuration's model.threads, else 2",
+     .min = 1,
+     .max = 256},
+    {.name = "config",
+     .value = "FILE",
+     .help = "daemon configuration: ISA, CAN ids and sector options (docs/CONFIG.md)",
+     .default_note = "the built-in configuration"},
+};
+
+constexpr OptionSpec kRunOptions[] = {
+    {.name = "config",
+     .value = "FILE",
+     .help = "the daemon's configuration (docs/CONFIG.md)",
+     .required = true},
+    {.name = "check", .value = "", .help = "read and check the configuration, then exit"},
+};
+
+constexpr OperandSpec kInspectOperands[] = {kModel};
+constexpr OptionSpec kInspectOptions[] = {
+    kJson,
+    {.name = "threads",
+     .value = "N",
+     .help = "threads the arena is planned for: each has its own FFT scratch",
+     .fallback = "1",
+     .min = 1,
+     .max = 256},
+    {.name = "isa",
+     .value = "NAME",
+     .help = "kernels the weight bytes are planned for: their packing differs",
+     .default_note = kIsa.default_note},
+};
+
+constexpr OperandSpec kHelpOperands[] = {
+    {.name = "COMMAND", .help = "the command to describe", .optional = true}};
+
+constexpr CommandSpec kCommands[] = {
+    {.name = "infer",
+     .summary = "depth, logits and labels of one panorama",
+     .operands = kInferOperands,
+     .options = kInferOptions,
+     .details = "Runs IMAGE, resized to the model's input, through the engine once and writes "
+                "the outputs to DIR."},
+    {.name = "bench",
+     .summary = "time, MACs and memory per frame and per layer",
+     .operands = kBenchOperands,
+     .options = kBenchOptions,
+     .details = "Times the engine on a fixed synthetic input."},
+    {.name = "sectors",
+     .summary = "free-space sectors of one depth map and label image",
+     .operands = kSectorsOperands,
+     .options = kSectorsOptions},
+    {.name = "eval",
+     .summary = "depth, semantic and sector accuracy on scenegen scenes",
+     .operands = kEvalOperands,
+     .options = kEvalOptions,
+     .details = "Metrics as docs/EVAL.md defines them, against each scene's exact truth."},
+    {.name = "calibrate",
+     .summary = "int8 activation ranges of an fp32 model (for tools/quantize.py)",
+     .operands = kCalibrateOperands,
+     .options = kCalibrateOptions},
+    {.name = "inspect",
+     .summary = "what a model file holds: architecture, classes, size, cost, provenance",
+     .operands = kInspectOperands,
+     .options = kInspectOptions,
+     .details = "MACs, arena and weight bytes are planned from the configuration (Engine::plan); "
+                "no weights are packed."},
+    {.name = "record",
+     .summary = "raw recording of a V4L2 camera (docs/CAMERA.md)",
+     .options = kRecordOptions},
+    {.name = "replay",
+     .summary = "frames through the daemon's path: summaries, can.log, overlays",
+     .options = kReplayOptions},
+    {.name = "run",
+     .summary = "the daemon: camera -> inference -> sectors -> CAN",
+     .options = kRunOptions},
+    {.name = "version", .summary = "version, compiler, build type, features and kernels"},
+    {.name = "help",
+     .summary = "the commands, or one command's operands and options",
+     .operands = kHelpOperands},
+};
+
+}  // namespace
+
+std::span<const CommandSpec> command_specs() {
+  return kCommands;
+}
+
+const CommandSpec* find_command_spec(std::string_view name) {
+  for (const CommandSpec& c : kCommands) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+}  // namespace panonav::app
