@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// `panonav calibrate MODEL DIR --out RANGES.json [--limit N] [--threads N]`: runs an fp32 model
-// as the int8 graph's calibration graph (EngineOptions::calibrate) over the scenes of a
-// panonav-scenegen folder and writes the observed range of every tensor the int8 graph
-// quantises, plus how each int8 convolution is made from the fp32 tensors. tools/quantize.py
-// reads this file (docs/QUANTISATION.md, "Calibration").
+// `panonav calibrate MODEL DIR --out RANGES.json [--limit N] [--threads N] [--resize F]`: runs an
+// fp32 model as the int8 graph's calibration graph (EngineOptions::calibrate) over a folder of
+// panoramas (a scenegen folder's frames, or any PNG/JPEG files, resized as `infer` does) and writes
+// the observed range of every tensor the int8 graph quantises, plus how each int8 convolution is
+// made from the fp32 tensors. tools/quantize.py reads this file (docs/QUANTISATION.md,
+// "Calibration").
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -11,10 +12,11 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
-#include "eval/scene_folder.hpp"
-#include "eval/scene_images.hpp"
+#include "app/network_input.hpp"
+#include "app/replay_frames.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
+#include "replay/image_file.hpp"
 
 namespace panonav::app {
 namespace {
@@ -46,8 +48,14 @@ int cmd_calibrate(const Args& args) {
   const std::string& dir = args.positional()[1];
   const std::string out_path = args.get("out");
 
-  auto scenes = eval::list_scenes(dir, static_cast<std::size_t>(*limit));
-  if (!scenes) return fail(scenes.status());
+  auto resize = parse_resize_filter(args.get("resize"));
+  if (!resize) return fail(resize.status());
+  // Any folder of panoramas: a scenegen folder's NNNNNN_rgb.png, else every PNG/JPEG.
+  auto frames = list_replay_frames(dir);
+  if (!frames) return fail(frames.status());
+  if (*limit > 0 && frames->size() > static_cast<std::size_t>(*limit)) {
+    frames->resize(static_cast<std::size_t>(*limit));
+  }
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
   const FredsnetConfig& cfg = model->config();
@@ -57,18 +65,12 @@ int cmd_calibrate(const Args& args) {
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());
 
-  eval::SceneImages images = eval::SceneImages::create(cfg.input_w, cfg.input_h);
-  std::vector<float> input(static_cast<std::size_t>(cfg.input_w) * cfg.input_h * 3);
-  for (const eval::SceneFiles& f : *scenes) {
-    if (Status s = eval::read_scene_images(f, images); !s) return fail(s);
-    if (images.width != cfg.input_w || images.height != cfg.input_h) {
-      return fail(invalid_argument(f.rgb + ": the scene is " + std::to_string(images.width) + "x" +
-                                   std::to_string(images.height) + ", the model takes " +
-                                   std::to_string(cfg.input_w) + "x" +
-                                   std::to_string(cfg.input_h)));
-    }
-    for (std::size_t k = 0; k < input.size(); ++k) {
-      input[k] = static_cast<float>(images.rgb[k]) / 255.0f;
+  std::vector<float> input;
+  for (const ReplayFrame& f : *frames) {
+    auto image = replay::read_image_file(f.image);
+    if (!image) return fail(image.status());
+    if (Status s = image_to_network_input(*image, cfg.input_w, cfg.input_h, *resize, input); !s) {
+      return fail(Status(s.code(), f.image + ": " + s.message()));
     }
     InferenceOutputs out;
     if (Status s = engine->run(input.data(), 0, &out); !s) return fail(s);
@@ -77,7 +79,7 @@ int cmd_calibrate(const Args& args) {
   std::FILE* fp = std::fopen(out_path.c_str(), "w");
   if (fp == nullptr) return fail(io_error(out_path + ": cannot open for writing"));
   std::fprintf(fp, "{\"model\": %s, \"scenes\": %s, \"frames\": %zu,\n \"activations\": {",
-               quoted(model_path).c_str(), quoted(dir).c_str(), scenes->size());
+               quoted(model_path).c_str(), quoted(dir).c_str(), frames->size());
   bool first = true;
   for (const ActivationRange& r : engine->activation_ranges()) {
     std::fprintf(fp,
@@ -103,7 +105,7 @@ int cmd_calibrate(const Args& args) {
   std::fprintf(fp, "]}\n");
   if (std::fclose(fp) != 0) return fail(io_error(out_path + ": write failed"));
   std::printf("calibrated %zu tensors over %zu frames -> %s\n", engine->activation_ranges().size(),
-              scenes->size(), out_path.c_str());
+              frames->size(), out_path.c_str());
   return 0;
 }
 

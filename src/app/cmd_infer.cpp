@@ -13,6 +13,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/network_input.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 #include "replay/image_file.hpp"
@@ -22,13 +23,6 @@
 
 namespace panonav::app {
 namespace {
-
-Result<vision::ResizeFilter> parse_filter(const std::string& name) {
-  if (name == "bicubic") return vision::ResizeFilter::kBicubic;
-  if (name == "bilinear") return vision::ResizeFilter::kBilinear;
-  if (name == "area") return vision::ResizeFilter::kArea;
-  return invalid_argument("--resize must be bicubic, bilinear or area, got '" + name + "'");
-}
 
 Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
   const auto H = static_cast<std::size_t>(out.height);
@@ -70,7 +64,7 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
 int cmd_infer(const Args& args) {
   auto threads = args.get_int("threads");
   if (!threads) return fail(threads.status());
-  auto filter = parse_filter(args.get("resize"));
+  auto filter = parse_resize_filter(args.get("resize"));
   if (!filter) return fail(filter.status());
   const std::string& model_path = args.positional()[0];
   const std::string& image_path = args.positional()[1];
@@ -82,19 +76,10 @@ int cmd_infer(const Args& args) {
   if (!image) return fail(image.status());
   const FredsnetConfig& cfg = model->config();
 
-  // The network's input: float RGB in [0, 1] at the model's size (bicubic, as the authors).
-  vision::ResizeSpec spec;
-  spec.src_width = image->width();
-  spec.src_height = image->height();
-  spec.dst_width = cfg.input_w;
-  spec.dst_height = cfg.input_h;
-  spec.filter = *filter;
-  auto plan = vision::ResizePlan::create(spec);
-  if (!plan) return fail(plan.status());
-  std::vector<float> input(static_cast<std::size_t>(cfg.input_h) * cfg.input_w * 3);
-  vision::MutableFloatImageView dst{input.data(), cfg.input_w, cfg.input_h,
-                                    static_cast<std::size_t>(cfg.input_w) * 3};
-  if (Status s = plan->run(image->view(), dst); !s) return fail(s);
+  std::vector<float> input;
+  if (Status s = image_to_network_input(*image, cfg.input_w, cfg.input_h, *filter, input); !s) {
+    return fail(s);
+  }
 
   EngineOptions opts;
   opts.threads = *threads;

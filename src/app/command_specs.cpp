@@ -85,7 +85,11 @@ constexpr OptionSpec kEvalOptions[] = {
     kIsa,
 };
 
-constexpr OperandSpec kCalibrateOperands[] = {kModel, kScenes};
+constexpr OperandSpec kCalibrateOperands[] = {
+    kModel,
+    {.name = "DIR",
+     .help = "calibration panoramas: a scenegen folder's NNNNNN_rgb.png, or every PNG/JPEG of "
+             "any folder (any size; resized to the model's input)"}};
 constexpr OptionSpec kCalibrateOptions[] = {
     {.name = "out",
      .value = "RANGES.json",
@@ -93,6 +97,10 @@ constexpr OptionSpec kCalibrateOptions[] = {
      .required = true},
     kLimit,
     kThreads,
+    {.name = "resize",
+     .value = "bicubic|bilinear|area",
+     .help = "filter that scales frames of another size to the model's input",
+     .fallback = "bicubic"},
 };
 
 constexpr OptionSpec kRecordOptions[] = {

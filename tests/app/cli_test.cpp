@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -486,7 +487,7 @@ TEST(Cli, HelpListsTheOptionsTheCommandsUse) {
       {"record", {"device", "frames", "out", "format", "width", "height", "buffers"}},
       {"replay", {"model", "frames", "out", "threads", "config"}},
       {"sectors", {"config", "json", "plot"}},
-      {"calibrate", {"out", "limit", "threads"}},
+      {"calibrate", {"out", "limit", "threads", "resize"}},
       {"run", {"config", "check"}},
   };
   for (const auto& [name, options] : expected) {
@@ -548,6 +549,60 @@ TEST(Cli, OptionSpellingsAndRepeats) {
   r = run("inspect " + kDemoInt8 + " " + kDemo);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("usage: panonav inspect MODEL"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace panonav
+
+namespace panonav {
+namespace {
+
+// The ranges `calibrate` writes, by tensor name: {min, max}.
+std::map<std::string, std::pair<double, double>> calibrated_ranges(const std::string& file,
+                                                                   int* frames) {
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  auto doc = json::parse(text);
+  std::map<std::string, std::pair<double, double>> out;
+  if (!doc.is_ok()) return out;
+  *frames = static_cast<int>(doc->find("frames")->as_double());
+  for (const json::Member& m : doc->find("activations")->members()) {
+    out[m.key] = {m.value.find("min")->as_double(), m.value.find("max")->as_double()};
+  }
+  return out;
+}
+
+TEST(Cli, CalibrateTakesAnyFolderOfPanoramasOfAnySize) {
+  // Two frames of different sizes and formats, neither at the model's 128x64.
+  const std::string both = temp_dir("calib_both"), a = temp_dir("calib_a"), b = temp_dir("calib_b");
+  const std::string jpeg = std::string(PANONAV_FIXTURE_DIR) + "/vision/jpeg/color444_odd.jpg";
+  for (const std::string& d : {both, a, b}) std::filesystem::create_directories(d);
+  std::filesystem::copy_file(kImage, both + "/1.png");
+  std::filesystem::copy_file(jpeg, both + "/2.jpg");
+  std::filesystem::copy_file(kImage, a + "/1.png");
+  std::filesystem::copy_file(jpeg, b + "/2.jpg");
+  std::map<std::string, std::pair<double, double>> ranges[3];
+  int frames[3] = {0, 0, 0};
+  const std::string dirs[3] = {both, a, b};
+  for (int k = 0; k < 3; ++k) {
+    const std::string out = dirs[k] + ".json";
+    const Outcome r = run("calibrate " + kModel + " " + dirs[k] + " --out " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    ranges[k] = calibrated_ranges(out, &frames[k]);
+    ASSERT_FALSE(ranges[k].empty()) << out;
+  }
+  EXPECT_EQ(frames[0], 2);
+  EXPECT_EQ(frames[1], 1);
+  // Over both frames, each tensor's extremes are those of the two frames calibrated alone.
+  std::size_t differ = 0;
+  for (const auto& [name, r] : ranges[0]) {
+    const auto& ra = ranges[1].at(name);
+    const auto& rb = ranges[2].at(name);
+    EXPECT_EQ(r.first, std::min(ra.first, rb.first)) << name;
+    EXPECT_EQ(r.second, std::max(ra.second, rb.second)) << name;
+    if (ra != rb) ++differ;
+  }
+  EXPECT_GT(differ, ranges[0].size() / 2);  // the two frames really are different inputs
 }
 
 }  // namespace

@@ -70,10 +70,13 @@ TEST(Int8Cli, CalibrateWritesRangesAndConvs) {
         "\"group\": \"Encoder.FB1.block.0.conv_ll+gl\"", "\"DepthEstimator.sum\""}) {
     EXPECT_NE(doc.find(key), std::string::npos) << key;
   }
-  // The scenes must have the model's size; an int8 file cannot be calibrated again.
-  const auto wrong = run("calibrate " + kFp32 + " " + kScenes + " --limit 1 --out " + out);
+  // A folder without panoramas is refused by name; an int8 file cannot be calibrated again.
+  const std::string empty = temp_path("no_frames");
+  std::filesystem::create_directories(empty);
+  const auto wrong = run("calibrate " + kFp32 + " " + empty + " --out " + out);
   EXPECT_NE(wrong.code, 0);
-  EXPECT_NE(wrong.out.find("256x128"), std::string::npos) << wrong.out;
+  EXPECT_NE(wrong.out.find(empty + ": no .png, .jpg or .jpeg frames"), std::string::npos)
+      << wrong.out;
   const auto int8 = run("calibrate " + kInt8 + " " + kScenes + " --limit 1 --out " + out);
   EXPECT_NE(int8.code, 0);
   EXPECT_NE(int8.out.find("already int8"), std::string::npos) << int8.out;
