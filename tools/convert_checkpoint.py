@@ -27,7 +27,7 @@ from fredsnet.model import FreDSNet
 from fredsnet.model_config import ModelConfig
 
 EXIT_BAD_INPUT = 2
-AUTHORS_INPUT = (256, 512)  # FREDSNET_SPEC.md: the published model's H x W
+AUTHORS_INPUT = (256, 512)  # H x W the authors trained and published at
 
 
 class ConversionError(Exception):

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The layouts a FreDSNet checkpoint comes in, and the widths its tensors imply.
 
-Accepted (docs/MODEL_FORMAT.md, "Converting a checkpoint"):
+Accepted (tools/README.md, "Checkpoint formats"):
   * the authors' release, as their training code saves it: {'args': ..., 'kargs':
     {'num_classes', 'backbone'}, 'state_dict': ...};
   * a bare state_dict (what `torch.save(model.state_dict())` writes);
