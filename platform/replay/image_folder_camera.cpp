@@ -85,7 +85,22 @@ Result<std::unique_ptr<ImageFolderCamera>> ImageFolderCamera::open(ImageFolderOp
   const std::int64_t span = cam->timestamps_.back() - cam->timestamps_.front();
   cam->pass_ns_ = n > 1 ? span + span / static_cast<std::int64_t>(n - 1)
                         : std::llround(1e9 / cam->options_.fps);
-  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage first, read_image_file(cam->files_.front()));
+  // The stream's format is that of the first frame that decodes; frames before it that do not
+  // are reported (and skipped) by next(), like any other bad frame.
+  Result<vision::RgbImage> decoded = read_image_file(cam->files_.front());
+  for (std::size_t i = 1; !decoded.is_ok() && i < n; ++i) {
+    Result<vision::RgbImage> other = read_image_file(cam->files_[i]);
+    if (other.is_ok()) {
+      decoded = std::move(other);
+      cam->first_good_ = i;
+    }
+  }
+  if (!decoded.is_ok()) {
+    return Status(decoded.status().code(),
+                  folder + ": none of its " + std::to_string(n) +
+                      " frames can be read; the first: " + decoded.status().message());
+  }
+  const vision::RgbImage& first = *decoded;
   cam->format_.format = PixelFormat::kRgb24;
   cam->format_.width = first.width();
   cam->format_.height = first.height();
@@ -131,15 +146,21 @@ Status ImageFolderCamera::next(Frame* frame, std::chrono::milliseconds timeout) 
   }
   const std::string& path = files_[index_];
   auto decoded = read_image_file(path);
+  // A frame that cannot be used is skipped: the error names it once, and the next call goes on
+  // with the frame after it, so one bad file never stalls the stream.
   if (!decoded) {
     ++stats_.errors;
-    return decoded.status();
+    ++index_;
+    return Status(decoded.status().code() == StatusCode::kNotFound ? StatusCode::kDataLoss
+                                                                   : decoded.status().code(),
+                  decoded.status().message() + " (frame skipped)");
   }
   if (decoded->width() != format_.width || decoded->height() != format_.height) {
     ++stats_.errors;
+    ++index_;
     return data_loss(path + ": " + size_text(decoded->width(), decoded->height()) +
-                     ", but the first frame (" + files_.front() + ") is " +
-                     size_text(format_.width, format_.height));
+                     ", but the stream's frames (from " + files_[first_good_] + ") are " +
+                     size_text(format_.width, format_.height) + " (frame skipped)");
   }
   image_ = std::move(decoded).value();
   held_ = true;

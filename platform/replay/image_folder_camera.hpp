@@ -3,8 +3,10 @@
 // file names, as RGB24 frames. Capture times come from an optional timestamps file
 // (timestamps_file.hpp: one per frame) or are spaced 1/fps apart from 0. In a scenegen folder
 // (any *_rgb.png present) only the *_rgb.png images are frames, not the ground truth beside them.
-// Every frame must have the size of the first. This backend decodes each frame when next() is
-// called, which allocates: it is for offline replay and tests; use a raw recording
+// Every frame must have the size of the first that decodes; a frame that cannot be read or has
+// another size is skipped: next() returns an error naming the file and why, counts it in
+// stats().errors, and the next call delivers the frame after it. This backend decodes each frame
+// when next() is called, which allocates: it is for offline replay and tests; use a raw recording
 // (recording_camera.hpp) where the per-frame path must not allocate.
 #pragma once
 
@@ -55,6 +57,7 @@ class ImageFolderCamera final : public Camera {
   bool started_ = false;
   bool held_ = false;
   std::size_t index_ = 0;
+  std::size_t first_good_ = 0;  // the frame that set the stream's format
   std::uint64_t pass_ = 0;
 };
 

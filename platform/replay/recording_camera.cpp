@@ -72,20 +72,36 @@ Result<std::unique_ptr<RecordingCamera>> RecordingCamera::open(const std::string
   }
   const std::uint64_t n = cam->header_.frame_count;
   if (n > 0) {
-    // First and last records give how far time and sequence numbers move per loop pass.
+    // The first and last readable records give how far time and sequence numbers move per
+    // loop pass; damaged records are skipped here as next() skips them.
     std::array<std::uint8_t, kFrameRecordHeaderBytes> rec{};
-    FrameRecord first, last;
-    for (auto [index, out] : {std::pair{std::uint64_t{0}, &first}, std::pair{n - 1, &last}}) {
+    auto read_header = [&](std::uint64_t index, FrameRecord* out) -> Status {
       const std::uint64_t offset = cam->header_.record_offset(index);
       PANONAV_RETURN_IF_ERROR(pread_all(fd, rec.data(), rec.size(), offset, path));
       PANONAV_ASSIGN_OR_RETURN(*out, parse_frame_record(rec, cam->header_, offset, path));
+      return Status::ok();
+    };
+    FrameRecord first, last;
+    std::uint64_t lo = 0;
+    Status first_error = read_header(0, &first);
+    while (!first_error.is_ok() && ++lo < n) {
+      if (read_header(lo, &first).is_ok()) break;
     }
+    if (lo == n) {
+      return data_loss(path + ": none of its " + std::to_string(n) +
+                       " frame records can be read; the first: " + first_error.message());
+    }
+    std::uint64_t hi = n - 1;
+    while (hi > lo && !read_header(hi, &last).is_ok()) --hi;
+    if (hi == lo) last = first;
     if (last.timestamp_ns < first.timestamp_ns) {
-      return data_loss(path + ": offset " + std::to_string(cam->header_.record_offset(n - 1) + 8) +
+      return data_loss(path + ": offset " + std::to_string(cam->header_.record_offset(hi) + 8) +
                        ": the last timestamp is before the first");
     }
     const std::int64_t span = last.timestamp_ns - first.timestamp_ns;
-    cam->pass_ns_ = n > 1 ? span + span / static_cast<std::int64_t>(n - 1) : kSingleFramePeriodNs;
+    const std::uint64_t frames = hi - lo + 1;
+    cam->pass_ns_ =
+        frames > 1 ? span + span / static_cast<std::int64_t>(frames - 1) : kSingleFramePeriodNs;
     cam->pass_sequence_ = last.sequence - first.sequence + 1;
   }
   return cam;
@@ -108,6 +124,7 @@ Status RecordingCamera::start() {
   pass_ = 0;
   held_ = false;
   pending_ = false;
+  delivered_in_pass_ = false;
   pacer_.restart();
   started_ = true;
   return Status::ok();
@@ -135,15 +152,19 @@ Status RecordingCamera::load_pending() {
     }
     index_ = 0;
     ++pass_;
+    delivered_in_pass_ = false;
   }
   Status s = read_record(index_, &record_, buffer_.data());
-  if (s.is_ok() && index_ > 0 && record_.timestamp_ns < prev_timestamp_ns_) {
+  if (s.is_ok() && delivered_in_pass_ && record_.timestamp_ns < prev_timestamp_ns_) {
     s = data_loss(path_ + ": offset " + std::to_string(header_.record_offset(index_) + 8) +
                   ": frame " + std::to_string(index_) + "'s timestamp is before the previous");
   }
   if (!s.is_ok()) {
+    // The record is skipped (records have a fixed size, so the next one is where it always
+    // is): the error names it once, and the next call reads the record after it.
     ++stats_.errors;
-    return s;
+    ++index_;
+    return Status(s.code(), s.message() + " (frame skipped)");
   }
   pending_ = true;
   return Status::ok();
@@ -162,6 +183,7 @@ Status RecordingCamera::next(Frame* frame, std::chrono::milliseconds timeout) {
   pending_ = false;
   held_ = true;
   prev_timestamp_ns_ = record_.timestamp_ns;
+  delivered_in_pass_ = true;
   ++stats_.frames;
   frame->data = buffer_.data() + kFrameRecordHeaderBytes;
   frame->bytes_used = record_.bytes_used;

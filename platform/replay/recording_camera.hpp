@@ -52,6 +52,7 @@ class RecordingCamera final : public Camera {
   std::uint64_t index_ = 0;
   std::uint64_t pass_ = 0;
   std::int64_t prev_timestamp_ns_ = 0;
+  bool delivered_in_pass_ = false;  // prev_timestamp_ns_ is of this pass
   // Per pass: how far timestamps and sequence numbers move on.
   std::int64_t pass_ns_ = 0;
   std::uint64_t pass_sequence_ = 0;

@@ -16,8 +16,8 @@ else()
 endif()
 
 add_library(panonav_daemon STATIC ${panonav_daemon_config} ${panonav_daemon_systemd}
-            latency_histogram.cpp perception.cpp pipeline.cpp daemon_backends.cpp realtime.cpp
-            overlay.cpp replay_frames.cpp)
+            latency_histogram.cpp perception.cpp pipeline.cpp error_log.cpp daemon_backends.cpp
+            realtime.cpp overlay.cpp replay_frames.cpp)
 target_include_directories(panonav_daemon PUBLIC ${PROJECT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/platform ${PROJECT_SOURCE_DIR}/firmware_if)
 target_link_libraries(panonav_daemon PRIVATE panonav_warnings PUBLIC panonav)

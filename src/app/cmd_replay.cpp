@@ -266,13 +266,28 @@ int cmd_replay(const Args& args) {
               args.get("frames").c_str(), model_path->c_str(), model->config().input_w,
               model->config().input_h, engine->threads(), engine->isa_name());
   Replayer replayer(*engine, settings.free_space, sender, out);
+  // A frame that cannot be processed is named, skipped and counted; the frames after it still
+  // run, the stop scan still ends can.log, and the exit status says that frames were skipped.
+  std::size_t skipped = 0;
   for (std::size_t i = 0; i < frames->size(); ++i) {
-    const Status s = replayer.frame(i, (*frames)[i]);
-    if (!s.is_ok()) return fail(Status(s.code(), (*frames)[i].image + ": " + s.message()));
+    const ReplayFrame& f = (*frames)[i];
+    const Status s = replayer.frame(i, f);
+    if (s.is_ok()) continue;
+    ++skipped;
+    // Most messages already start with the file's path; name it only where one does not.
+    const bool named = s.message().find(f.name) != std::string::npos;
+    std::printf("[%zu] %s: skipped: %s%s\n", i, f.name.c_str(),
+                named ? "" : (f.image + ": ").c_str(), s.message().c_str());
   }
-  if (Status s = sender.send_stop(); !s.is_ok()) return fail(s);
-  if (Status s = bus->flush(); !s.is_ok()) return fail(s);
-  replayer.summary(frames->size());
+  const Status stopped = sender.send_stop();
+  const Status flushed = bus->flush();
+  if (!stopped.is_ok()) return fail(stopped);
+  if (!flushed.is_ok()) return fail(flushed);
+  replayer.summary(frames->size() - skipped);
+  if (skipped > 0) {
+    return fail(data_loss(std::to_string(skipped) + " of " + std::to_string(frames->size()) +
+                          " frames could not be processed (named above); the others were"));
+  }
   return 0;
 }
 

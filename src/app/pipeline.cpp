@@ -24,6 +24,10 @@ constexpr std::int64_t kMs = 1000000;
 // the capture thread does not spin; the backend's own reopen backoff does the rest.
 constexpr auto kErrorPause = std::chrono::milliseconds(10);
 
+// The stop scan is tried this many times, this far apart, before stop() reports the failure.
+constexpr int kStopAttempts = 20;
+constexpr auto kStopRetryPause = std::chrono::milliseconds(5);
+
 void fill_unknown(SectorScan& scan, int count) {
   scan.count = count;
   scan.angle_increment_rad = 6.28318530717958647692f / static_cast<float>(count);
@@ -76,6 +80,7 @@ Pipeline::Pipeline(Camera& camera, SceneInference& inference, CanBus& bus, Pipel
   if (!options_.log) {
     options_.log = [](const char* line) { std::fprintf(stderr, "%s\n", line); };
   }
+  errors_ = std::make_unique<ErrorLog>(options_.log, 1000 * kMs);
 }
 
 Pipeline::~Pipeline() {
@@ -88,6 +93,7 @@ Status Pipeline::start() {
   const std::int64_t t = now_ns();
   last_scan_at_ns_.store(t);
   last_sent_at_ns_ = t;
+  last_published_ns_ = t;
   can_thread_ = std::thread([this] { can_loop(); });
   inference_thread_ = std::thread([this] { inference_loop(); });
   capture_thread_ = std::thread([this] { capture_loop(); });
@@ -147,6 +153,13 @@ void Pipeline::publish_marker(std::int64_t t) {
   slot.camera_ns = 0;
   frame_slot_.publish();
   ++published_;
+  last_published_ns_ = t;
+}
+
+void Pipeline::after_bad_frame(std::int64_t t) {
+  if (t - last_published_ns_ < options_.camera_timeout.count() * kMs) return;
+  set_fault(PANONAV_CAN_HEALTH_CAMERA, true);
+  publish_marker(t);
 }
 
 void Pipeline::capture_loop() {
@@ -181,27 +194,37 @@ void Pipeline::capture_loop() {
         slot.has_frame = true;
         frame_slot_.publish();
         ++published_;
+        last_published_ns_ = t;
       } else {
         bad_frames_.add();
-        set_fault(PANONAV_CAN_HEALTH_CAMERA, true);
-        publish_marker(t);
+        errors_->report(
+            "bad frame",
+            "sequence " + std::to_string(frame.sequence) + ": " + p.message() + " (frame skipped)",
+            t);
+        after_bad_frame(t);
       }
       continue;
     }
     if (is_camera_end_of_stream(s)) {
+      errors_->flush();
       camera_ended_.store(true, std::memory_order_release);
       frame_slot_.wake();
       return;
     }
-    set_fault(PANONAV_CAN_HEALTH_CAMERA, true);
     if (is_camera_timeout(s)) {
       camera_timeouts_.add();
-    } else {
-      camera_errors_.add();
+      set_fault(PANONAV_CAN_HEALTH_CAMERA, true);
+      publish_marker(t);  // the camera was silent for a timeout: a fail-safe scan goes out
+      continue;
     }
-    publish_marker(t);  // so a fail-safe scan goes out while the camera is silent
-    if (!is_camera_timeout(s)) std::this_thread::sleep_for(kErrorPause);
+    camera_errors_.add();
+    errors_->report("camera error", s.message(), t);
+    after_bad_frame(t);
+    // A skipped frame (DataLoss) is read past at once; anything else may be a device that is
+    // gone, which would fail again immediately.
+    if (s.code() != StatusCode::kDataLoss) std::this_thread::sleep_for(kErrorPause);
   }
+  errors_->flush();
 }
 
 // --- inference ----------------------------------------------------------------------------
@@ -313,7 +336,14 @@ void Pipeline::can_loop() {
     if (stopping) break;
     scan_slot_.wait(seen);
   }
+  // The stop scan is what tells the controller to stop: a bus that refuses it for a moment
+  // (a full queue, a transient error) gets it again, each time as a newer scan.
   Status s = sender_.send_stop();
+  for (int attempt = 1; !s.is_ok() && attempt < kStopAttempts; ++attempt) {
+    can_errors_.add();
+    std::this_thread::sleep_for(kStopRetryPause);
+    s = sender_.send_stop();
+  }
   if (s.is_ok() && options_.flush) s = options_.flush();
   stop_status_ = std::move(s);
 }

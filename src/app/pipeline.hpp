@@ -9,10 +9,12 @@
 //   timer thread       asks for a heartbeat at a fixed rate; logs statistics periodically
 //
 // Faults are kept as the protocol's health bits and are sent in every heartbeat: camera
-// (timeout, unplug, bad frame), inference (engine or sectors error), bus (sends failing for
-// longer than tx_timeout, or the controller bus-off / error passive) and latency (over budget,
-// or no scan at all for `stall`). While the camera, inference or bus bit is set every scan is
-// fail-safe: all sectors unknown. Each bit clears by itself when its stage works again.
+// (no usable frame for a camera timeout: silence, unplug, only bad frames; one bad frame alone
+// is counted and logged, and the frames around it go on normally), inference (engine or sectors
+// error), bus (sends failing for longer than tx_timeout, or the controller bus-off / error passive)
+// and latency (over budget, or no scan at all for `stall`). While the camera, inference or bus bit
+// is set every scan is fail-safe: all sectors unknown. Each bit clears by itself when its stage
+// works again.
 //
 // After start() the per-frame path allocates nothing and takes no lock: hand-overs are atomic
 // exchanges, waits are futex waits (std::atomic::wait); only the timer thread uses a mutex.
@@ -27,6 +29,7 @@
 #include <mutex>
 #include <thread>
 
+#include "app/error_log.hpp"
 #include "app/latency_histogram.hpp"
 #include "app/newest_slot.hpp"
 #include "app/scene_inference.hpp"
@@ -54,7 +57,7 @@ struct PipelineOptions {
   // Offline and tests: the capture thread waits until the previous frame's scan is sent, so
   // every frame is processed and none is overwritten.
   bool lockstep = false;
-  std::function<void(const char* line)> log;  // statistics lines; default: stderr
+  std::function<void(const char* line)> log;  // statistics and error lines; default: stderr
   std::function<Status()> flush;              // called after the stop scan, e.g. SocketCAN's
 };
 
@@ -133,6 +136,10 @@ class Pipeline {
   void can_loop();
   void timer_loop();
   void publish_marker(std::int64_t now_ns);
+  // After a frame that could not be used: a marker (so fail-safe scans go out) only once the
+  // camera has given nothing usable for a camera timeout; one bad frame alone costs nothing
+  // but its own count, and never displaces the good frame before it.
+  void after_bad_frame(std::int64_t now_ns);
   void send_scan(ScanSlot& slot);
   void send_status();
   void note_send(const Status& s, std::int64_t now_ns);
@@ -161,7 +168,9 @@ class Pipeline {
   // Lockstep: scans sent, and a word that changes whenever the capture thread should look.
   std::atomic<std::uint64_t> scans_done_{0};
   std::atomic<std::uint32_t> progress_{0};
-  std::uint64_t published_ = 0;  // capture thread's
+  std::uint64_t published_ = 0;         // capture thread's
+  std::int64_t last_published_ns_ = 0;  // capture thread's: a frame or a marker
+  std::unique_ptr<ErrorLog> errors_;    // capture thread's
 
   // CAN thread's own state.
   std::uint32_t scan_sequence_ = 0;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "replay/image_file.hpp"
 #include "replay/image_folder_camera.hpp"
@@ -133,10 +134,11 @@ TEST(ImageFolderCamera, WithoutTimestampsFramesAreOneFrameRateApartAndLoop) {
   }
 }
 
-TEST(ImageFolderCamera, AFrameOfAnotherSizeIsAnErrorNamingBoth) {
+TEST(ImageFolderCamera, AFrameOfAnotherSizeIsSkippedNamingBoth) {
   const fs::path d = temp_dir();
   write_frame(d / "0.png", 8, 4, 0);
   write_frame(d / "1.png", 6, 4, 1);
+  write_frame(d / "2.png", 8, 4, 2);
   auto cam = ImageFolderCamera::open(fastest(d));
   ASSERT_TRUE(cam.is_ok());
   ASSERT_TRUE((*cam)->start().is_ok());
@@ -145,9 +147,60 @@ TEST(ImageFolderCamera, AFrameOfAnotherSizeIsAnErrorNamingBoth) {
   ASSERT_TRUE((*cam)->release(&fr).is_ok());
   const Status s = (*cam)->next(&fr, milliseconds(0));
   EXPECT_EQ(s.code(), StatusCode::kDataLoss);
-  EXPECT_EQ(s.message(), (d / "1.png").string() + ": 6x4, but the first frame (" +
-                             (d / "0.png").string() + ") is 8x4");
+  EXPECT_EQ(s.message(), (d / "1.png").string() + ": 6x4, but the stream's frames (from " +
+                             (d / "0.png").string() + ") are 8x4 (frame skipped)");
   EXPECT_EQ((*cam)->stats().errors, 1u);
+  // The stream goes on with the frame after it, then ends.
+  ASSERT_TRUE((*cam)->next(&fr, milliseconds(0)).is_ok());
+  EXPECT_EQ(fr.data[0], 2);
+  EXPECT_EQ(fr.sequence, 2u);
+  ASSERT_TRUE((*cam)->release(&fr).is_ok());
+  EXPECT_TRUE(is_camera_end_of_stream((*cam)->next(&fr, milliseconds(0))));
+}
+
+TEST(ImageFolderCamera, UnreadableFramesAreSkippedWhereverTheyAre) {
+  const fs::path d = temp_dir();
+  write_text(d / "0.png", "truncated");  // before the first good frame, too
+  write_frame(d / "1.png", 8, 4, 1);
+  write_text(d / "2.jpg", "not a JPEG");
+  write_frame(d / "3.png", 8, 4, 3);
+  write_text(d / "4.png", "");
+  auto cam = ImageFolderCamera::open(fastest(d));
+  ASSERT_TRUE(cam.is_ok()) << cam.status().to_string();
+  EXPECT_EQ((*cam)->format().width, 8);
+  ASSERT_TRUE((*cam)->start().is_ok());
+  std::vector<int> got;
+  std::vector<std::string> errors;
+  Frame fr;
+  for (int call = 0; call < 10; ++call) {
+    const Status s = (*cam)->next(&fr, milliseconds(0));
+    if (is_camera_end_of_stream(s)) break;
+    if (!s.is_ok()) {
+      errors.push_back(s.message());
+      continue;
+    }
+    got.push_back(fr.data[0]);
+    ASSERT_TRUE((*cam)->release(&fr).is_ok());
+  }
+  EXPECT_EQ(got, (std::vector<int>{1, 3}));
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_NE(errors[0].find("0.png"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[1].find("2.jpg"), std::string::npos) << errors[1];
+  EXPECT_NE(errors[2].find("4.png"), std::string::npos) << errors[2];
+  EXPECT_EQ((*cam)->stats().errors, 3u);
+  EXPECT_EQ((*cam)->stats().frames, 2u);
+}
+
+TEST(ImageFolderCamera, AFolderWithNoReadableFrameIsRefusedAtOpen) {
+  const fs::path d = temp_dir();
+  write_text(d / "0.png", "x");
+  write_text(d / "1.jpg", "y");
+  auto cam = ImageFolderCamera::open(fastest(d));
+  ASSERT_FALSE(cam.is_ok());
+  EXPECT_NE(cam.status().message().find("none of its 2 frames can be read; the first: "),
+            std::string::npos)
+      << cam.status().message();
+  EXPECT_NE(cam.status().message().find("0.png"), std::string::npos);
 }
 
 TEST(ImageFolderCamera, OpenChecksTheFolderAndTheTimestamps) {
@@ -183,6 +236,7 @@ TEST(ImageFolderCamera, OpenChecksTheFolderAndTheTimestamps) {
   const Status bad = (*r)->next(&fr, milliseconds(0));
   EXPECT_FALSE(bad.is_ok());
   EXPECT_NE(bad.message().find("2.jpg"), std::string::npos) << bad.message();
+  EXPECT_TRUE(is_camera_end_of_stream((*r)->next(&fr, milliseconds(0))));
 }
 
 }  // namespace

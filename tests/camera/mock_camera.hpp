@@ -8,8 +8,10 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -19,7 +21,7 @@ namespace panonav_test {
 
 class MockCamera : public panonav::Camera {
  public:
-  enum class Kind : std::uint8_t { kFrame, kTimeout, kUnplug, kEnd };
+  enum class Kind : std::uint8_t { kFrame, kTimeout, kUnplug, kEnd, kFail, kStall };
 
   struct Step {
     Kind kind = Kind::kFrame;
@@ -28,7 +30,15 @@ class MockCamera : public panonav::Camera {
     int pixels = -1;             // index into the stored pixel buffers
     std::uint32_t stale = 0;     // frames the "driver" dropped for this one (stats().dropped)
     std::size_t bytes_used = 0;  // 0: the format's max_frame_bytes
+    panonav::Status status;      // kFail: what next() returns
+    int stall_ms = 0;            // kStall: how long next() blocks before it times out
   };
+
+  static Step step(Kind kind) {
+    Step s;
+    s.kind = kind;
+    return s;
+  }
 
   // The default format is a small RGB24 panorama.
   static panonav::CameraFormat rgb24(int width, int height) {
@@ -71,18 +81,48 @@ class MockCamera : public panonav::Camera {
     script_.push_back(s);
     return *this;
   }
+  // Stores pixels once for frame_of(): long scripts reuse a few images without a copy each.
+  int add_pixels(std::vector<std::uint8_t> bytes) {
+    pixels_.push_back(std::move(bytes));
+    return static_cast<int>(pixels_.size()) - 1;
+  }
+  // A frame with stored pixels `index`; `bytes_used` of them (0: all).
+  MockCamera& frame_of(std::int64_t timestamp_ns, int index, std::size_t bytes_used = 0) {
+    Step s;
+    s.timestamp_ns = timestamp_ns;
+    s.pixels = index;
+    s.bytes_used = bytes_used != 0 ? bytes_used : pixels_[static_cast<std::size_t>(index)].size();
+    next_sequence_hint_ += 1;
+    script_.push_back(s);
+    return *this;
+  }
   MockCamera& timeout(int n = 1) {
-    for (int i = 0; i < n; ++i) script_.push_back(Step{Kind::kTimeout});
+    for (int i = 0; i < n; ++i) script_.push_back(step(Kind::kTimeout));
     return *this;
   }
   // The device goes away: the next `calls` next() calls fail with IoError, then it is back
   // (stats().reopens counts it) and the script goes on.
   MockCamera& unplug(int calls = 1) {
-    for (int i = 0; i < calls; ++i) script_.push_back(Step{Kind::kUnplug});
+    for (int i = 0; i < calls; ++i) script_.push_back(step(Kind::kUnplug));
     return *this;
   }
   MockCamera& end() {
-    script_.push_back(Step{Kind::kEnd});
+    script_.push_back(step(Kind::kEnd));
+    return *this;
+  }
+  // next() fails once with `status` (a bad frame as DataLoss, EIO, ENODEV, EAGAIN as IoError
+  // with that reason, ...), counted in stats().errors; the script goes on after it.
+  MockCamera& fail(panonav::Status status) {
+    Step s = step(Kind::kFail);
+    s.status = std::move(status);
+    script_.push_back(std::move(s));
+    return *this;
+  }
+  // A driver that hangs: next() blocks for `ms` and then reports a timeout.
+  MockCamera& stall(int ms) {
+    Step s = step(Kind::kStall);
+    s.stall_ms = ms;
+    script_.push_back(std::move(s));
     return *this;
   }
   // After the script: kEnd (the default) or endless timeouts.
@@ -136,6 +176,13 @@ class MockCamera : public panonav::Camera {
         return panonav::io_error("mock: unplugged");
       case Kind::kEnd:
         return {panonav::kCameraEndOfStream, "mock: end"};
+      case Kind::kFail:
+        ++stats_.errors;
+        return s.status;
+      case Kind::kStall:
+        std::this_thread::sleep_for(std::chrono::milliseconds(s.stall_ms));
+        ++stats_.timeouts;
+        return {panonav::kCameraTimeout, "mock: stalled"};
       case Kind::kFrame:
         break;
     }
@@ -146,6 +193,7 @@ class MockCamera : public panonav::Camera {
     if (s.pixels >= 0) {
       const std::vector<std::uint8_t>& px = pixels_[static_cast<std::size_t>(s.pixels)];
       used = std::min(px.size(), buf.size());
+      if (s.bytes_used != 0) used = std::min(used, s.bytes_used);
       std::memcpy(buf.data(), px.data(), used);
     } else {
       std::memset(buf.data(), s.fill, buf.size());

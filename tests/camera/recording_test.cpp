@@ -280,6 +280,15 @@ TEST(Recording, CorruptRecordsAreErrorsNamingTheOffset) {
   EXPECT_TRUE(contains(s.message(), "offset " + std::to_string(rec1) + ": no frame record marker"))
       << s.message();
   EXPECT_EQ(cam->stats().errors, 1u);
+  // Each damaged record is skipped once; the good ones after it still play, then the end.
+  s = cam->next(&fr, milliseconds(0));
+  EXPECT_TRUE(contains(s.message(), "offset " + std::to_string(rec2 + 4))) << s.message();
+  ASSERT_TRUE(cam->next(&fr, milliseconds(0)).is_ok());
+  EXPECT_EQ(fr.sequence, random_frames(4, 100, true, 3)[3].sequence);
+  ASSERT_TRUE(cam->release(&fr).is_ok());
+  EXPECT_TRUE(is_camera_end_of_stream(cam->next(&fr, milliseconds(0))));
+  EXPECT_EQ(cam->stats().errors, 2u);
+  EXPECT_EQ(cam->stats().frames, 2u);
 
   auto again = open_fastest(p);
   ASSERT_TRUE(again->start().is_ok());
@@ -309,6 +318,33 @@ TEST(Recording, TimestampsMustNotGoBack) {
   EXPECT_EQ(s.code(), StatusCode::kDataLoss);
   EXPECT_TRUE(contains(s.message(), "offset " + std::to_string(64 + 72 + 8) + ": frame 1"))
       << s.message();
+  // Frame 1 is skipped; frame 2 (after frame 0 in time) plays.
+  ASSERT_TRUE(cam->next(&fr, milliseconds(0)).is_ok());
+  EXPECT_EQ(fr.timestamp_ns, frames[2].timestamp_ns);
+  ASSERT_TRUE(cam->release(&fr).is_ok());
+  EXPECT_TRUE(is_camera_end_of_stream(cam->next(&fr, milliseconds(0))));
+}
+
+TEST(Recording, DamagedFirstAndLastRecordsDoNotRefuseTheRecording) {
+  const fs::path p = temp_dir() / "ends.pnrec";
+  const auto frames = random_frames(4, 48, false, 6);
+  record(p, yuyv_padded(), frames);
+  std::vector<std::uint8_t> b = file_bytes(p);
+  b[64] = 'X';           // frame 0's marker
+  b[64 + 3 * 72] = 'X';  // frame 3's marker
+  put_file_bytes(p, b);
+  auto cam = open_fastest(p);
+  ASSERT_NE(cam, nullptr);
+  ASSERT_TRUE(cam->start().is_ok());
+  Frame fr;
+  EXPECT_FALSE(cam->next(&fr, milliseconds(0)).is_ok());
+  for (int i : {1, 2}) {
+    ASSERT_TRUE(cam->next(&fr, milliseconds(0)).is_ok());
+    EXPECT_EQ(fr.timestamp_ns, frames[static_cast<std::size_t>(i)].timestamp_ns);
+    ASSERT_TRUE(cam->release(&fr).is_ok());
+  }
+  EXPECT_FALSE(cam->next(&fr, milliseconds(0)).is_ok());
+  EXPECT_TRUE(is_camera_end_of_stream(cam->next(&fr, milliseconds(0))));
 }
 
 TEST(Recording, HeaderFieldsAreCheckedOneByOne) {

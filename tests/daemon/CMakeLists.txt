@@ -22,3 +22,17 @@ if(PANONAV_LONG_TESTS)
   panonav_add_test(daemon_soak_test pipeline_soak_test.cpp
                    ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp LINK panonav_daemon)
 endif()
+# Random camera and bus faults over a long replay: 2,000 frames, 100,000 with the long tests.
+panonav_add_test(daemon_fault_test fault_injection_test.cpp LINK panonav_daemon)
+target_link_libraries(daemon_fault_test PRIVATE panonav_firmware_if)
+if(PANONAV_LONG_TESTS)
+  target_compile_definitions(daemon_fault_test PRIVATE PANONAV_LONG_TESTS)
+endif()
+# Bad frames in replayed streams through `panonav run` and `panonav replay`.
+if(PANONAV_WITH_IMAGE_IO)
+  panonav_add_test(daemon_replay_faults_test replay_faults_test.cpp LINK panonav_daemon)
+  target_link_libraries(daemon_replay_faults_test PRIVATE panonav_firmware_if)
+  target_compile_definitions(daemon_replay_faults_test PRIVATE
+                             PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
+  add_dependencies(daemon_replay_faults_test panonav_cli)
+endif()

@@ -5,8 +5,12 @@
 // fail-safe (all unknown) meanwhile, and that everything is back to normal once it clears.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "daemon/pipeline_fixture.hpp"
 #include "daemon/test_cameras.hpp"
@@ -93,13 +97,69 @@ TEST_F(PipelineFaultTest, CameraUnplugGivesFailSafeScansAndRecoversAfterReopen) 
   run_to_end(**p);
   const Decoded d = decode(bus.frames());
   EXPECT_EQ(d.rejected, 0);
-  EXPECT_EQ(pattern(d), "NNNFFFFFFNNNNNS");
+  // Fail-safe scans while the camera gives nothing for a camera timeout (30 ms), one per
+  // timeout at most, not one per failed call; the errors last at least 6 x 10 ms.
+  const std::string got = pattern(d);
+  const std::size_t fs = std::count(got.begin(), got.end(), 'F');
+  EXPECT_EQ(got, "NNN" + std::string(fs, 'F') + "NNNNNS");
+  EXPECT_GE(fs, 1u);
+  EXPECT_LE(fs, 3u);
   expect_real_scans_match(d, 8);
   const auto runs = health_runs(d);
   EXPECT_TRUE(had(runs, PANONAV_CAN_HEALTH_CAMERA));
   EXPECT_EQ(runs.back(), 0);
   EXPECT_EQ((*p)->stats().camera_errors, 6u);
   EXPECT_EQ(mock.stats().reopens, 1u);
+}
+
+// Inference that takes its time, so that frames wait in the hand-over.
+class SlowInference : public panonav::app::SceneInference {
+ public:
+  explicit SlowInference(panonav::app::SceneInference& inner) : inner_(inner) {}
+  panonav::Status run(const float* input, panonav::SectorScan& out) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    return inner_.run(input, out);
+  }
+  int input_width() const override { return inner_.input_width(); }
+  int input_height() const override { return inner_.input_height(); }
+  int sectors() const override { return inner_.sectors(); }
+
+ private:
+  panonav::app::SceneInference& inner_;
+};
+
+TEST_F(PipelineFaultTest, ABadFrameDoesNotDisplaceTheGoodFrameBeforeIt) {
+  // Not in lockstep, as the daemon runs: frame 1 waits in the hand-over while frame 0 is being
+  // inferred, and the camera errors right after it must not push it out.
+  MockCamera mock(MockCamera::rgb24(kSceneW, kSceneH));
+  mock.frame_with(0, rgb_[0]).frame_with(kFrameNs, rgb_[1]);
+  mock.fail(panonav::data_loss("mock: corrupt frame (frame skipped)"));
+  mock.fail(panonav::io_error("mock: EIO"));
+  mock.end();
+  SlowInference slow(*perception_);
+  RecordingCanBus bus(100000);
+  auto o = options();
+  o.lockstep = false;
+  o.camera_timeout = std::chrono::milliseconds(500);
+  std::vector<std::string> lines;
+  std::mutex lines_mutex;
+  o.log = [&](const char* line) {
+    std::lock_guard<std::mutex> lock(lines_mutex);
+    lines.emplace_back(line);
+  };
+  auto p = Pipeline::create(mock, slow, bus, o);
+  ASSERT_TRUE(p.is_ok());
+  run_to_end(**p);
+  const Decoded d = decode(bus.frames());
+  EXPECT_EQ(pattern(d), "NNS");
+  expect_real_scans_match(d, 2);
+  EXPECT_EQ((*p)->stats().frames_inferred, 2u);
+  EXPECT_EQ((*p)->stats().camera_errors, 2u);
+  EXPECT_EQ((*p)->stats().failsafe_scans, 0u);
+  // Each error reached the log with its message.
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "camera error: mock: corrupt frame (frame skipped)");
+  EXPECT_EQ(lines[1], "camera error: mock: EIO");
 }
 
 TEST_F(PipelineFaultTest, InferenceErrorGivesFailSafeScansAndRecovers) {
