@@ -21,10 +21,18 @@ Result<std::unique_ptr<RecordingWriter>> RecordingWriter::create(const std::stri
                                                                  const CameraFormat& format) {
   auto header = recording_header_for(format);
   if (!header) return Status(header.status().code(), path + ": " + header.status().message());
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  // Never over an existing file (a recording is often irreplaceable) nor through a symlink: the
+  // file is new, or the recording is refused before a byte is written.
+  const int fd =
+      ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY, 0644);
   if (fd < 0) {
     const int err = errno;
     if (err == ENOENT) return not_found(path + ": no such folder");
+    if (err == EEXIST) {
+      return invalid_argument(path +
+                              ": exists (or is a symlink); refusing to overwrite it: "
+                              "remove it or record to a new name");
+    }
     return io_error(path + ": cannot create: " + std::strerror(err));
   }
   std::unique_ptr<RecordingWriter> w(new RecordingWriter(path, *header, fd));

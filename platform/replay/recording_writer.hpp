@@ -2,7 +2,8 @@
 // Writes camera frames to a raw recording (recording_format.hpp, docs/CAMERA.md). create()
 // writes the header with the frame count marked unfinished; write() appends one fixed-size
 // record per frame without allocating; close() patches the count. A recorder that dies before
-// close() leaves a file the reader refuses with a message saying so.
+// close() leaves a file the reader refuses with a message saying so. create() never replaces
+// an existing file nor writes through a symlink (InvalidArgument naming the path).
 #pragma once
 
 #include <cstdint>

@@ -10,6 +10,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "base/file_io.hpp"
 #include "nav/free_space.hpp"
 #include "nav/free_space_config.hpp"
 #include "nav/polar_plot.hpp"
@@ -86,6 +87,14 @@ void print_table(const SectorScan& scan) {
 }  // namespace
 
 int cmd_sectors(const Args& args) {
+  // The plot may not land on an input (or through a symlink): checked before any work.
+  if (args.has("plot")) {
+    std::vector<std::string> inputs = {args.positional()[0], args.positional()[1]};
+    if (args.has("config")) inputs.push_back(args.get("config"));
+    if (Status s = check_output_path(args.get("plot"), inputs); !s) {
+      return fail(Status(s.code(), "--plot " + s.message()));
+    }
+  }
   nav::FreeSpaceOptions options;
   if (args.has("config")) {
     auto parsed = nav::read_free_space_config(args.get("config"));

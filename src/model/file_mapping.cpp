@@ -12,6 +12,8 @@
 #include <limits>
 #include <utility>
 
+#include "base/file_io.hpp"
+
 namespace panonav {
 namespace {
 
@@ -21,37 +23,20 @@ Status os_error(const std::string& path, const char* what, int err) {
   return io_error(std::move(msg));
 }
 
-// Closes the descriptor on every path out of open(); the mapping does not need it.
-class FdCloser {
- public:
-  explicit FdCloser(int fd) : fd_(fd) {}
-  ~FdCloser() { ::close(fd_); }
-  FdCloser(const FdCloser&) = delete;
-  FdCloser& operator=(const FdCloser&) = delete;
-
- private:
-  int fd_;
-};
-
 }  // namespace
 
 Result<FileMapping> FileMapping::open(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return os_error(path, "cannot open", errno);
-  const FdCloser closer(fd);
-
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) return os_error(path, "cannot stat", errno);
-  if (!S_ISREG(st.st_mode)) return io_error(path + ": not a regular file");
-  if (st.st_size == 0) return FileMapping();
-
+  // Opened without blocking and typed before use: a FIFO or a device as the model is refused
+  // at once instead of hanging in open() or mapping something that is not a file.
+  PANONAV_ASSIGN_OR_RETURN(OpenedInput in, open_input(path, kMaxModelBytes));
+  if (in.bytes == 0) return FileMapping();
   // A 32-bit target cannot map a file past 4 GiB; refuse rather than map a truncated view.
-  if (static_cast<std::uintmax_t>(st.st_size) > std::numeric_limits<std::size_t>::max()) {
-    return unsupported(path + ": " + std::to_string(st.st_size) +
+  if (in.bytes > std::numeric_limits<std::size_t>::max()) {
+    return unsupported(path + ": " + std::to_string(in.bytes) +
                        " bytes is more than this platform can map");
   }
-  const auto size = static_cast<std::size_t>(st.st_size);
-  void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+  const auto size = static_cast<std::size_t>(in.bytes);
+  void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, in.fd.get(), 0);
   if (p == MAP_FAILED) return os_error(path, "cannot mmap", errno);
   return FileMapping(static_cast<const std::byte*>(p), size);
 }

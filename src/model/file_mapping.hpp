@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 
@@ -14,10 +15,14 @@ namespace panonav {
 class FileMapping {
  public:
   // Maps `path` read-only. An empty file gives an empty mapping (mmap cannot map 0 bytes).
-  // Errors: NotFound if the path does not exist, Unsupported for a file larger than the
-  // address space, IoError for any other refusal (including a path that is not a regular
-  // file), each naming the path and the system's reason.
+  // Errors: NotFound if the path does not exist, InvalidArgument for what is not a regular
+  // file (a folder, FIFO or device: refused without blocking) or is over kMaxModelBytes,
+  // Unsupported for a file larger than the address space, IoError for any other refusal,
+  // each naming the path and the reason.
   static Result<FileMapping> open(const std::string& path);
+  // The published fp32 model is 0.46 GB; 8 GiB leaves room for far wider models and still
+  // refuses a path that is clearly not a weight file before any page is mapped.
+  static constexpr std::uint64_t kMaxModelBytes = std::uint64_t{8} << 30;
 
   FileMapping() = default;
   FileMapping(FileMapping&& other) noexcept;

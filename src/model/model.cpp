@@ -4,6 +4,8 @@
 #include "panonav/model.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <utility>
 
 #include "model/file_mapping.hpp"
@@ -126,6 +128,35 @@ Result<std::vector<TensorInfo>> match_tensors(std::vector<TensorInfo> found,
   return out;
 }
 
+// Values the engine cannot run: a NaN or infinite fp32 value turns every output it reaches into
+// garbage (depth 0, labels all one class) without any error, and -128 breaks the symmetric
+// int8 weight scheme of docs/MODEL_FORMAT.md. One pass over the data at load time.
+Status check_values(const TensorInfo& t, const std::string& src) {
+  const std::byte* p = t.data.data();
+  const std::size_t n = static_cast<std::size_t>(t.element_count());
+  if (t.dtype == DType::kF32) {
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, p + 4 * i, 4);  // the mapping may be unaligned
+      if ((bits & 0x7F800000u) == 0x7F800000u) {
+        return invalid_argument(src + ": tensor '" + t.name + "' holds " +
+                                ((bits & 0x007FFFFFu) != 0 ? "NaN" : "an infinity") +
+                                " at element " + std::to_string(i) + "; weights must be finite");
+      }
+    }
+  } else if (t.dtype == DType::kI8) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (static_cast<std::int8_t>(p[i]) == -128) {
+        return invalid_argument(src + ": tensor '" + t.name + "' holds -128 at element " +
+                                std::to_string(i) +
+                                "; int8 weights are symmetric, in [-127, 127] "
+                                "(docs/MODEL_FORMAT.md)");
+      }
+    }
+  }
+  return Status::ok();
+}
+
 Result<std::unique_ptr<Model::Impl>> validate(std::span<const std::byte> bytes,
                                               std::string source) {
   PANONAV_ASSIGN_OR_RETURN(SafetensorsFile file, parse_safetensors(bytes, source));
@@ -133,6 +164,7 @@ Result<std::unique_ptr<Model::Impl>> validate(std::span<const std::byte> bytes,
   const std::vector<TensorSpec> specs = expected_tensors(config);
   PANONAV_ASSIGN_OR_RETURN(std::vector<TensorInfo> tensors,
                            match_tensors(std::move(file.tensors), specs, source));
+  for (const TensorInfo& t : tensors) PANONAV_RETURN_IF_ERROR(check_values(t, source));
   auto impl = std::make_unique<Model::Impl>();
   impl->source = std::move(source);
   impl->config = std::move(config);

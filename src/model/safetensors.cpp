@@ -322,15 +322,17 @@ Result<SafetensorsFile> parse_safetensors(std::span<const std::byte> bytes,
     if (e->begin > covered) {
       return data_loss(src + ": data bytes [" + std::to_string(covered) + "," +
                        std::to_string(e->begin) + ") before tensor " + quoted(e->name) +
-                       " belong to no tensor");
+                       " belong to no tensor (was a tensor removed from the header?)");
     }
     covered = e->end;
     last = e;
   }
   if (covered != data_size) {
-    return data_loss(src + ": data block has " + std::to_string(data_size) +
-                     " bytes but its tensors cover only " + std::to_string(covered) +
-                     " (trailing bytes)");
+    return data_loss(src + ": data bytes [" + std::to_string(covered) + "," +
+                     std::to_string(data_size) + ") after the last tensor" +
+                     (last != nullptr ? " " + quoted(last->name) : std::string()) +
+                     " belong to no tensor (was a tensor removed from the header, or bytes "
+                     "appended to the file?)");
   }
 
   out.tensors.reserve(entries.size());

@@ -479,18 +479,20 @@ Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
 
   if (!arena.empty()) {
     if (arena.size() < impl->plan.arena_bytes) {
-      return resource_exhausted("arena of " + std::to_string(arena.size()) +
-                                " bytes is smaller than the planned " +
-                                std::to_string(impl->plan.arena_bytes));
+      return resource_exhausted(model.source_name() + ": the caller's arena of " +
+                                std::to_string(arena.size()) + " bytes is smaller than the " +
+                                std::to_string(impl->plan.arena_bytes) + " this model needs with " +
+                                std::to_string(options.threads) + " thread(s)");
     }
     if (reinterpret_cast<std::uintptr_t>(arena.data()) % kAlign != 0) {
-      return invalid_argument("arena must be 64-byte aligned");
+      return invalid_argument(model.source_name() + ": the caller's arena must be " +
+                              std::to_string(kAlign) + "-byte aligned");
     }
     impl->arena = arena.data();
   } else {
     impl->owned_arena = AlignedBuffer(impl->plan.arena_bytes);
     if (impl->owned_arena.failed()) {
-      return resource_exhausted("cannot allocate an arena of " +
+      return resource_exhausted(model.source_name() + ": cannot allocate its activation arena of " +
                                 std::to_string(impl->plan.arena_bytes) + " bytes");
     }
     impl->arena = impl->owned_arena.data();

@@ -211,6 +211,7 @@ TEST(Recording, AnUnclosedRecordingIsRefusedSayingSo) {
 
   // Asked to, the reader plays the complete frames, also when the last record is cut short.
   const auto frames = random_frames(3, 48, false, 1);
+  fs::remove(p);  // the writer never overwrites
   record(p, yuyv_padded(), frames, false);
   std::vector<std::uint8_t> b = file_bytes(p);
   b.resize(b.size() - 30);
@@ -501,6 +502,27 @@ TEST(Recording, NoHeapAllocationPerFrame) {
   }
   EXPECT_EQ(testing::allocation_count() - before, 0u);
   EXPECT_EQ(delivered, 300);
+}
+
+}  // namespace
+}  // namespace panonav::replay
+
+namespace panonav::replay {
+namespace {
+
+TEST(Recording, TheWriterNeverOverwritesNorFollowsASymlink) {
+  const fs::path d = temp_dir();
+  const fs::path kept = d / "kept.pnrec";
+  put_file_bytes(kept, {1, 2, 3});
+  auto w = RecordingWriter::create(kept.string(), yuyv_padded());
+  ASSERT_FALSE(w.is_ok());
+  EXPECT_NE(w.status().message().find(kept.string() + ": exists"), std::string::npos)
+      << w.status().message();
+  EXPECT_EQ(file_bytes(kept), (std::vector<std::uint8_t>{1, 2, 3}));
+  const fs::path link = d / "link.pnrec";
+  fs::create_symlink(d / "elsewhere.pnrec", link);
+  EXPECT_FALSE(RecordingWriter::create(link.string(), yuyv_padded()).is_ok());
+  EXPECT_FALSE(fs::exists(d / "elsewhere.pnrec"));
 }
 
 }  // namespace

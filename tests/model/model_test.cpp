@@ -4,11 +4,16 @@
 #include "panonav/model.hpp"
 
 #include <gtest/gtest.h>
-
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "model/safetensors_builder.hpp"
 
@@ -166,9 +171,24 @@ TEST(Model, FileErrors) {
 
   Result<Model> d = Model::load(::testing::TempDir());
   ASSERT_FALSE(d.is_ok());
-  EXPECT_EQ(d.status().code(), StatusCode::kIoError);
-  EXPECT_NE(d.status().message().find("not a regular file"), std::string::npos)
+  EXPECT_EQ(d.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(d.status().message().find("is a folder, expected a regular file"), std::string::npos)
       << d.status().message();
+
+  // A FIFO (issue 18: `mkfifo f; panonav bench f` hung in open()) is refused at once.
+  const std::string fifo = ::testing::TempDir() + "panonav_model_fifo";
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<Model> f = Model::load(fifo);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  ASSERT_FALSE(f.is_ok());
+  EXPECT_NE(f.status().message().find(fifo + ": is a FIFO"), std::string::npos)
+      << f.status().message();
+  ::unlink(fifo.c_str());
+  Result<Model> z = Model::load("/dev/zero");
+  ASSERT_FALSE(z.is_ok());
+  EXPECT_NE(z.status().message().find("is a character device"), std::string::npos);
 
   const TempFile empty(std::vector<std::byte>{});
   Result<Model> e = Model::load(empty.path());
@@ -360,6 +380,71 @@ TEST(Model, ConfigurationMismatch) {
                            "[16,8,1,1], expected [20,8,1,1]"),
             std::string::npos)
       << shape_msg;
+}
+
+}  // namespace
+}  // namespace panonav
+
+namespace panonav {
+namespace {
+
+void put_f32(testing::BuiltTensor* t, std::size_t i, float v) {
+  std::memcpy(t->data.data() + 4 * i, &v, 4);
+}
+
+TEST(Model, NonFiniteWeightsAreRefusedNamingTheTensor) {
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+        -std::numeric_limits<float>::infinity()}) {
+    SafetensorsBuilder b = model_builder(tiny_config(), 21);
+    testing::BuiltTensor* t = b.find("Decoder.FB2.block.0.conv_lg.weight");
+    ASSERT_NE(t, nullptr);
+    put_f32(t, 7, bad);
+    const std::string msg = load_error(b, StatusCode::kInvalidArgument);
+    EXPECT_NE(msg.find("tensor 'Decoder.FB2.block.0.conv_lg.weight' holds " +
+                       std::string(std::isnan(bad) ? "NaN" : "an infinity") + " at element 7"),
+              std::string::npos)
+        << msg;
+  }
+}
+
+TEST(Model, AnInt8WeightOfMinus128IsRefused) {
+  const std::string path = std::string(PANONAV_FIXTURE_DIR) + "/int8/demo-lite-int8.safetensors";
+  auto good = Model::load(path);
+  ASSERT_TRUE(good.is_ok()) << good.status().to_string();
+  const TensorInfo* q = good->find("Encoder.FB1.block.0.conv_lg.qweight");
+  ASSERT_NE(q, nullptr);
+  ASSERT_EQ(q->dtype, DType::kI8);
+  // The same file with one weight byte changed to 0x80.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::vector<std::byte> bytes;
+  for (int c = std::fgetc(f); c != EOF; c = std::fgetc(f)) bytes.push_back(std::byte(c));
+  std::fclose(f);
+  Result<Model> mapped = Model::from_bytes(bytes, "copy");
+  ASSERT_TRUE(mapped.is_ok());
+  const std::size_t at =
+      static_cast<std::size_t>(mapped->find(q->name)->data.data() - bytes.data()) + 3;
+  bytes[at] = std::byte{0x80};
+  Result<Model> r = Model::from_bytes(bytes, "copy");
+  ASSERT_FALSE(r.is_ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("tensor 'Encoder.FB1.block.0.conv_lg.qweight' holds -128 "
+                                      "at element 3"),
+            std::string::npos)
+      << r.status().message();
+}
+
+TEST(Model, ARemovedTensorIsNotCalledTrailingBytes) {
+  SafetensorsBuilder b = model_builder(tiny_config(), 22);
+  // The header loses the last tensor's entry but the file keeps its bytes.
+  b.trailing_bytes = b.tensors().back().data.size();
+  const std::string gone = b.tensors().back().name;
+  b.tensors().pop_back();
+  const std::string msg = load_error(b, StatusCode::kDataLoss);
+  EXPECT_NE(msg.find("belong to no tensor (was a tensor removed from the header"),
+            std::string::npos)
+      << msg;
 }
 
 }  // namespace

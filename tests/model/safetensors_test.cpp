@@ -217,7 +217,8 @@ TEST(Safetensors, HolesAndTrailingBytes) {
   expect_error(parse_status(b), StatusCode::kDataLoss, {"[32,40)", "tensor 'c'", "no tensor"});
   SafetensorsBuilder t = small_file();
   t.trailing_bytes = 3;
-  expect_error(parse_status(t), StatusCode::kDataLoss, {"51 bytes", "cover only 48"});
+  expect_error(parse_status(t), StatusCode::kDataLoss,
+               {"[48,51) after the last tensor 'c'", "no tensor"});
 }
 
 TEST(Safetensors, ByteCountMustMatchShape) {

@@ -92,6 +92,23 @@ TEST_F(SectorsCli, PlotIsWrittenAsA512SquarePng) {
   EXPECT_EQ(image->height(), 512);
 }
 
+TEST_F(SectorsCli, ThePlotNeverOverwritesAnInput) {
+  const auto before = std::filesystem::file_size(labels());
+  Outcome r = run("sectors " + depth() + " " + labels() + " --plot " + labels());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("--plot " + labels() + ": is the input " + labels()), std::string::npos)
+      << r.out;
+  EXPECT_EQ(std::filesystem::file_size(labels()), before);
+  // Another spelling of the same file, and a symlink to one.
+  r = run("sectors " + depth() + " " + labels() + " --plot " + dir_ + "/./depth.npy");
+  EXPECT_EQ(r.code, 1);
+  std::filesystem::create_symlink(labels(), dir_ + "/link.png");
+  r = run("sectors " + depth() + " " + labels() + " --plot " + dir_ + "/link.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("is a symlink"), std::string::npos) << r.out;
+  EXPECT_EQ(std::filesystem::file_size(labels()), before);
+}
+
 TEST_F(SectorsCli, BadInputIsNamed) {
   Outcome r = run("sectors " + dir_ + "/missing.npy " + labels());
   EXPECT_EQ(r.code, 1);

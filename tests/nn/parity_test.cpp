@@ -142,6 +142,13 @@ TEST_P(Parity, CallerProvidedArena) {
   auto refused = Engine::create(ref.model, {}, small.span());
   ASSERT_FALSE(refused.is_ok());
   EXPECT_EQ(refused.status().code(), StatusCode::kResourceExhausted);
+  // The message names the model and both sizes.
+  EXPECT_NE(
+      refused.status().message().find(ref.model.source_name() + ": the caller's arena of " +
+                                      std::to_string(small.size()) + " bytes is smaller than the " +
+                                      std::to_string(plan->memory.arena_bytes)),
+      std::string::npos)
+      << refused.status().message();
 
   auto needed = Engine::arena_bytes(ref.model, {});
   ASSERT_TRUE(needed.is_ok());
