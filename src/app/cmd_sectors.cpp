@@ -53,6 +53,13 @@ Result<Inputs> load(const std::string& depth_path, const std::string& labels_pat
         return invalid_argument(labels_path + ": not a grey class-id image (pixel " +
                                 std::to_string(x) + "," + std::to_string(y) + " has colour)");
       }
+      // Models have at most 255 classes (docs/MODEL_FORMAT.md), so 255 is no class id: it is
+      // what datasets use for "unlabelled", and reading it as a class would invent obstacles.
+      if (px[0] == 255) {
+        return invalid_argument(labels_path + ": pixel " + std::to_string(x) + "," +
+                                std::to_string(y) +
+                                " has label 255, which is no class id (ids are 0..254)");
+      }
       in.labels[static_cast<std::size_t>(y) * in.width + x] = px[0];
     }
   }

@@ -126,6 +126,14 @@ TEST_F(SectorsCli, BadInputIsNamed) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("small.png: label image is 64x32"), std::string::npos) << r.out;
 
+  // 255 is no class id (the "unlabelled" value of datasets).
+  testing::Maps m = testing::render(testing::Room{}, testing::Pose{}, 256, 128);
+  m.labels[1000] = 255;
+  ASSERT_TRUE(replay::write_png_gray(dir_ + "/l255.png", m.label_view()).is_ok());
+  r = run("sectors " + depth() + " " + dir_ + "/l255.png");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("l255.png: pixel 232,3 has label 255"), std::string::npos) << r.out;
+
   r = run("sectors " + depth());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("usage:"), std::string::npos);
