@@ -117,7 +117,7 @@ class SlowInference : public panonav::app::SceneInference {
  public:
   explicit SlowInference(panonav::app::SceneInference& inner) : inner_(inner) {}
   panonav::Status run(const float* input, panonav::SectorScan& out) override {
-    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    std::this_thread::sleep_for(std::chrono::milliseconds(80));
     return inner_.run(input, out);
   }
   int input_width() const override { return inner_.input_width(); }
@@ -136,6 +136,8 @@ TEST_F(PipelineFaultTest, ABadFrameDoesNotDisplaceTheGoodFrameBeforeIt) {
   mock.fail(panonav::data_loss("mock: corrupt frame (frame skipped)"));
   mock.fail(panonav::io_error("mock: EIO"));
   mock.end();
+  // 30 ms between frames: frame 0 is taken before frame 1 comes; inference then takes 80 ms.
+  PacedCamera cam(mock, std::chrono::milliseconds(30));
   SlowInference slow(*perception_);
   RecordingCanBus bus(100000);
   auto o = options();
@@ -147,7 +149,7 @@ TEST_F(PipelineFaultTest, ABadFrameDoesNotDisplaceTheGoodFrameBeforeIt) {
     std::lock_guard<std::mutex> lock(lines_mutex);
     lines.emplace_back(line);
   };
-  auto p = Pipeline::create(mock, slow, bus, o);
+  auto p = Pipeline::create(cam, slow, bus, o);
   ASSERT_TRUE(p.is_ok());
   run_to_end(**p);
   const Decoded d = decode(bus.frames());
