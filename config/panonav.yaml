@@ -1,7 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
 # panonav daemon configuration (`panonav run --config config/panonav.yaml`). Every key is
 # optional and shown here with its default unless noted; docs/CONFIG.md explains each one.
-# Unknown keys and bad values are refused with the key's path.
+# Unknown keys and bad values are refused with the key's path. Integers are plain decimal (a
+# leading zero, '+', 1e3 or 0x.. are refused: 0100 would be octal to YAML 1.1), except
+# can.base_id, which also takes hex. SIGTERM, SIGINT and SIGHUP stop the daemon with the STOP
+# scan last; SIGUSR1 logs the statistics (docs/CONFIG.md, "Signals").
 
 camera:
   backend: v4l2              # v4l2 | libcamera | replay (folder of PNG/JPEG) | recording
@@ -44,7 +47,7 @@ sectors:
 can:
   backend: socketcan         # socketcan | log (candump -L file at log_path)
   interface: can0
-  base_id: 0x300             # STATUS at base+0, scans at base+1..3
+  base_id: 0x300             # hex or decimal; STATUS at base+0, scans at base+1..3
   fd: false
   queue_frames: 1024
   tx_timeout_ms: 50          # sends failing for longer than this: bus fault

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "replay/can_log_bus.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <limits>
 #include <utility>
+
+#include "base/file_io.hpp"
 
 namespace panonav {
 namespace {
@@ -113,6 +118,7 @@ CanLogBus::CanLogBus(CanLogBus&& other) noexcept
       iface_(std::move(other.iface_)),
       clock_(std::move(other.clock_)),
       writer_(other.writer_),
+      torn_(other.torn_),
       line_(other.line_),
       counters_(other.counters_) {}
 
@@ -124,6 +130,7 @@ CanLogBus& CanLogBus::operator=(CanLogBus&& other) noexcept {
     iface_ = std::move(other.iface_);
     clock_ = std::move(other.clock_);
     writer_ = other.writer_;
+    torn_ = other.torn_;
     line_ = other.line_;
     counters_ = other.counters_;
   }
@@ -140,27 +147,59 @@ Result<CanLogBus> CanLogBus::create_writer(const std::string& path, std::string 
     return invalid_argument("CAN log: interface name '" + iface +
                             "' must be 1..16 characters without spaces");
   }
-  std::FILE* f = std::fopen(path.c_str(), "a");
-  if (f == nullptr) return io_error("CAN log: cannot open '" + path + "': " + std::strerror(errno));
+  // Never through a symlink, only onto a regular file; send() writes with write(2) on its
+  // descriptor, so the stream's buffer is never used.
+  auto f = open_append_output(path);
+  if (!f) return Status(f.status().code(), "CAN log: " + f.status().message());
   if (!clock) clock = realtime_us;
-  return CanLogBus(f, path, std::move(iface), std::move(clock), true);
+  return CanLogBus(*f, path, std::move(iface), std::move(clock), true);
 }
 
 Result<CanLogBus> CanLogBus::open_reader(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  if (f == nullptr) return io_error("CAN log: cannot open '" + path + "': " + std::strerror(errno));
+  // Read a line at a time, so any size takes one line of memory: no bound but the type check.
+  auto in = open_input(path, std::numeric_limits<std::uint64_t>::max());
+  if (!in) return Status(in.status().code(), "CAN log: " + in.status().message());
+  std::FILE* f = ::fdopen(in->fd.get(), "r");
+  if (f == nullptr)
+    return io_error("CAN log: " + path + ": cannot open a stream: " + std::strerror(errno));
+  in->fd.release();
   return CanLogBus(f, path, "", {}, false);
 }
 
 Status CanLogBus::send(const CanFrame& frame) {
   if (!writer_) return failed_precondition("CAN log '" + path_ + "' was opened for reading");
-  char buf[kLineMax];
-  const size_t n = format_candump_line(frame, clock_(), iface_.c_str(), buf, sizeof(buf));
+  // One write(2) of the whole line per frame: nothing waits in this process, so a frame that
+  // send() reported sent is in the file whatever happens to the process next.
+  char buf[kLineMax + 1];
+  const size_t lead = torn_ ? 1 : 0;  // ends the line a failed write left unfinished
+  buf[0] = '\n';
+  const size_t n =
+      format_candump_line(frame, clock_(), iface_.c_str(), buf + lead, sizeof(buf) - lead);
   if (n == 0) return invalid_argument("CAN log: frame does not fit a candump line");
-  if (std::fwrite(buf, 1, n, file_) != n) {
-    ++counters_.frames_dropped;
-    return io_error("CAN log: write to '" + path_ + "' failed");
+  const size_t total = lead + n;
+  size_t done = 0;
+  int err = 0;
+  while (done < total) {
+    const ssize_t k = ::write(::fileno(file_), buf + done, total - done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) {
+      err = k < 0 ? errno : EIO;
+      break;
+    }
+    done += static_cast<size_t>(k);
   }
+  if (done < total) {
+    // Part of this frame's line went out (a full disk, the file size limit): the next frame
+    // starts a line of its own. Nothing written at all leaves the state as it was.
+    if (done > lead) {
+      torn_ = true;
+    } else if (done == lead) {
+      torn_ = false;
+    }
+    ++counters_.frames_dropped;
+    return io_error("CAN log: write to '" + path_ + "' failed: " + std::strerror(err));
+  }
+  torn_ = false;
   ++counters_.frames_sent;
   return Status::ok();
 }
@@ -181,8 +220,7 @@ Result<CanFrame> CanLogBus::receive(std::chrono::milliseconds) {
 }
 
 Status CanLogBus::flush() {
-  if (file_ != nullptr && std::fflush(file_) != 0)
-    return io_error("CAN log: flush of '" + path_ + "' failed");
+  // Each frame was written in full by send(): nothing is held here.
   return Status::ok();
 }
 

@@ -4,6 +4,9 @@
 //   (1700000000.123456) can0 303##1<128 hex digits>     CAN FD, flags nibble after ##
 // canplayer replays such a file onto a real bus and log2asc converts it. Writing records what
 // the daemon sent; reading replays a capture into the consumer side.
+// The writer appends (never through a symlink, only to a regular file) with one write(2) per
+// frame: a frame send() reported is in the file even if the process dies right after, and the
+// file holds whole lines only (a write cut short by a full disk is ended before the next line).
 #pragma once
 
 #include <cstdint>
@@ -27,7 +30,8 @@ class CanLogBus : public CanBus {
  public:
   using Clock = std::function<std::uint64_t()>;  // microseconds since the epoch
 
-  // Appends to `path`; the clock defaults to the system's real-time clock.
+  // Appends to `path` (InvalidArgument naming it if it is a symlink or not a regular file); the
+  // clock defaults to the system's real-time clock.
   static Result<CanLogBus> create_writer(const std::string& path, std::string iface,
                                          Clock clock = {});
   static Result<CanLogBus> open_reader(const std::string& path);
@@ -42,6 +46,7 @@ class CanLogBus : public CanBus {
   // The next frame of the file (the timeout does not apply), kNotFound at its end.
   Result<CanFrame> receive(std::chrono::milliseconds timeout) override;
   CanBusCounters counters() const override { return counters_; }
+  // Nothing to do: send() leaves nothing buffered. Kept for the backends' common interface.
   Status flush();
 
  private:
@@ -52,6 +57,7 @@ class CanLogBus : public CanBus {
   std::string iface_;
   Clock clock_;
   bool writer_ = false;
+  bool torn_ = false;  // the last write ended mid-line
   std::uint64_t line_ = 0;
   CanBusCounters counters_;
 };

@@ -18,6 +18,8 @@ endif()
 add_library(panonav_daemon STATIC ${panonav_daemon_config} ${panonav_daemon_systemd}
             latency_histogram.cpp perception.cpp pipeline.cpp error_log.cpp daemon_backends.cpp
             realtime.cpp overlay.cpp replay_frames.cpp)
+# The daemon's signals, its non-blocking log and the number syntax of its configuration.
+target_sources(panonav_daemon PRIVATE daemon_signals.cpp log_queue.cpp daemon_config_numbers.cpp)
 target_include_directories(panonav_daemon PUBLIC ${PROJECT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/platform ${PROJECT_SOURCE_DIR}/firmware_if)
 target_link_libraries(panonav_daemon PRIVATE panonav_warnings PUBLIC panonav)

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // `panonav run --config FILE [--check]`: the daemon. Reads and checks the configuration, applies
-// the real-time settings, loads the model, opens camera and CAN, runs the pipeline until SIGINT
-// or SIGTERM (or the end of a replayed stream), then sends the stop scan, flushes and exits 0.
+// the real-time settings, loads the model, opens camera and CAN, runs the pipeline until a
+// signal stops it (daemon_signals.hpp: SIGTERM, SIGINT, SIGHUP exit 0; the other terminating
+// signals exit 128 + N) or a replayed stream ends, then sends the stop scan, flushes and exits.
 // Under systemd (Type=notify) it reports readiness and feeds the watchdog while scans go out.
 // --check stops after the configuration has been read and checked.
-#include <pthread.h>
-#include <signal.h>
+#include <sys/types.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <memory>
 #include <string>
 
@@ -17,6 +17,8 @@
 #include "app/commands.hpp"
 #include "app/daemon_backends.hpp"
 #include "app/daemon_config.hpp"
+#include "app/daemon_signals.hpp"
+#include "app/log_queue.hpp"
 #include "app/perception.hpp"
 #include "app/pipeline.hpp"
 #include "app/realtime.hpp"
@@ -27,7 +29,10 @@
 namespace panonav::app {
 namespace {
 
-PipelineOptions pipeline_options(const DaemonConfig& c) {
+// Time to write the last lines once stopped, if the stream is slow; a stalled one is given up.
+constexpr std::chrono::milliseconds kLogPatience{1000};
+
+PipelineOptions pipeline_options(const DaemonConfig& c, LogQueue& log) {
   PipelineOptions o;
   o.camera_timeout = std::chrono::milliseconds(c.camera.timeout_ms);
   o.camera_clock_monotonic = camera_clock_is_monotonic(c.camera.backend);
@@ -39,11 +44,21 @@ PipelineOptions pipeline_options(const DaemonConfig& c) {
   o.latency_budget = std::chrono::milliseconds(c.health.latency_budget_ms);
   o.stall = std::chrono::milliseconds(c.health.stall_ms);
   o.stats_period_s = c.logging.stats_period_s;
-  o.log = [](const char* line) {
-    std::fprintf(stderr, "panonav: %s\n", line);
-    std::fflush(stderr);
-  };
+  o.log = [&log](const char* line) { log.post(line); };
   return o;
+}
+
+// "stats <seconds since start>: ..." into `out` (Pipeline::kLineBytes).
+void describe_since_start(const Pipeline& pipeline, std::chrono::steady_clock::time_point started,
+                          LatencyHistogram::Snapshot& all, char* out) {
+  pipeline.latency(&all);
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  Pipeline::describe(pipeline.stats(), PipelineStats{}, secs, all, out);
+}
+
+std::string sender_of(pid_t pid) {
+  return pid > 0 ? " (sent by pid " + std::to_string(pid) + ")" : "";
 }
 
 Status check_precision(const DaemonConfig& c, const Model& model) {
@@ -65,13 +80,10 @@ int cmd_run(const Args& args) {
     return 0;
   }
 
-  // Signals are taken by sigtimedwait in this thread only: block them before any thread starts
-  // so that every thread inherits the mask and none is interrupted in a camera or CAN call.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // Signals are taken by sigtimedwait in this thread only: blocked before any thread starts so
+  // that every thread inherits the mask and none is interrupted in a camera or CAN call.
+  auto signals = DaemonSignals::install();
+  if (!signals) return fail(signals.status());
 
   if (Status s = apply_realtime(config->realtime); !s.is_ok()) return fail(s);
   auto model = Model::load(config->model.path);
@@ -86,7 +98,10 @@ int cmd_run(const Args& args) {
   if (!camera) return fail(camera.status());
   auto bus = open_can_bus(config->can);
   if (!bus) return fail(bus.status());
-  PipelineOptions po = pipeline_options(*config);
+  // From here on every line goes through the queue: no thread waits on stderr.
+  LogQueue log(STDERR_FILENO, "panonav: ");
+  if (Status s = log.start(); !s.is_ok()) return fail(s);
+  PipelineOptions po = pipeline_options(*config, log);
   po.flush = bus->flush;
   auto perception = Perception::create(*engine, config->free_space);
   if (!perception) return fail(perception.status());
@@ -94,28 +109,41 @@ int cmd_run(const Args& args) {
   if (!pipeline) return fail(pipeline.status());
   if (Status s = (*pipeline)->start(); !s.is_ok()) return fail(s);
 
-  char ready[256];
-  std::snprintf(ready, sizeof ready, "running: camera %s %s, model %s (%d thread(s), %s), CAN %s",
-                camera_backend_name(config->camera.backend), config->camera.device.c_str(),
-                config->model.path.c_str(), engine->threads(), engine->isa_name(),
-                config->can.interface.c_str());
-  std::fprintf(stderr, "panonav: %s\n", ready);
-  notify_ready(ready);
+  const std::string ready = "running: camera " +
+                            std::string(camera_backend_name(config->camera.backend)) + " " +
+                            config->camera.device + ", model " + config->model.path + " (" +
+                            std::to_string(engine->threads()) + " thread(s), " +
+                            engine->isa_name() + "), CAN " + can_destination(config->can);
+  log.post(ready.c_str());
+  notify_ready(ready.c_str());
+  for (int sig : signals->inherited_ignored()) {
+    log.post((signal_name(sig) + ": ignored, as it was when the daemon started (nohup?)").c_str());
+  }
 
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   const auto watchdog = watchdog_interval();
   auto last_ping = started;
-  const timespec poll{0, 50 * 1000 * 1000};
+  auto all = std::make_unique<LatencyHistogram::Snapshot>();
+  char line[Pipeline::kLineBytes];
+  int exit_status = 0;
   for (;;) {
-    siginfo_t info;
-    const int sig = sigtimedwait(&signals, &info, &poll);
-    if (sig == SIGINT || sig == SIGTERM) {
-      std::fprintf(stderr, "panonav: %s: stopping\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
+    pid_t from = 0;
+    const int sig = signals->wait(std::chrono::milliseconds(50), &from);
+    const SignalAction action = sig > 0 ? daemon_signal_action(sig) : SignalAction::kDefault;
+    if (action == SignalAction::kReportStats) {
+      describe_since_start(**pipeline, started, *all, line);
+      log.post((signal_name(sig) + ": " + line).c_str());
+    } else if (action == SignalAction::kStop || action == SignalAction::kStopUnexpected) {
+      exit_status = stop_exit_status(sig);
+      std::string why = signal_name(sig) + ": stopping" + sender_of(from);
+      if (exit_status != 0)
+        why += "; not a stop request: exit status " + std::to_string(exit_status);
+      log.post(why.c_str());
       break;
     }
     if ((*pipeline)->finished()) {
-      std::fprintf(stderr, "panonav: the camera stream ended: stopping\n");
+      log.post("the camera stream ended: stopping");
       break;
     }
     // A pipeline that sends no scans any more must not keep the watchdog quiet.
@@ -126,14 +154,11 @@ int cmd_run(const Args& args) {
   }
   notify_stopping();
   const Status stopped = (*pipeline)->stop();
-  LatencyHistogram::Snapshot all;
-  (*pipeline)->latency(&all);
-  const double secs = std::chrono::duration<double>(Clock::now() - started).count();
-  char line[Pipeline::kLineBytes];
-  Pipeline::describe((*pipeline)->stats(), PipelineStats{}, secs, all, line);
-  std::fprintf(stderr, "panonav: total %s\n", line);
-  if (!stopped.is_ok()) return fail(stopped);
-  return 0;
+  describe_since_start(**pipeline, started, *all, line);
+  log.post((std::string("total ") + line).c_str());
+  if (!stopped.is_ok()) log.post(stopped.to_string().c_str());  // as fail() writes it
+  log.close(kLogPatience);
+  return stopped.is_ok() ? exit_status : 1;
 }
 
 }  // namespace panonav::app

@@ -28,6 +28,14 @@ replay::ReplayOptions replay_options(const CameraConfig& c) {
 
 }  // namespace
 
+std::string can_destination(const CanConfig& c) {
+  const std::string fd = c.fd ? " (CAN FD)" : "";
+  if (c.backend == CanBackend::kLog) {
+    return "log " + c.log_path + " (as " + c.interface + (c.fd ? ", CAN FD" : "") + ")";
+  }
+  return c.interface + fd;
+}
+
 bool camera_clock_is_monotonic(CameraBackend backend) {
   return backend == CameraBackend::kV4l2 || backend == CameraBackend::kLibcamera;
 }

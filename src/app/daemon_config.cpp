@@ -4,19 +4,18 @@
 // keys, every scalar against its type and range, and each message names the key's path.
 #include <yaml-cpp/yaml.h>
 
-#include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <initializer_list>
 #include <numbers>
 #include <set>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include "app/daemon_config.hpp"
+#include "app/daemon_config_numbers.hpp"
+#include "base/file_io.hpp"
 #include "nav/footprint.hpp"
 #include "panonav/sectors.hpp"
 #include "panonav_can.h"
@@ -25,6 +24,11 @@ namespace panonav::app {
 namespace {
 
 constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0f;
+
+// " (why)" after a refusal's message, when there is a reason to give.
+std::string because(const char* why) {
+  return why[0] == '\0' ? std::string() : std::string(" (") + why + ")";
+}
 
 std::string shown(const YAML::Node& n) {
   if (n.IsMap()) return "a mapping";
@@ -73,12 +77,9 @@ class Section {
         hex ? fmt_hex(lo) + ".." + fmt_hex(hi) : std::to_string(lo) + ".." + std::to_string(hi);
     const std::string want = "expected an integer " + range + ", got " + shown(n);
     if (!n.IsScalar()) return error(key, want);
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    errno = 0;
-    const long long v = std::strtoll(s.c_str(), &end, 0);  // base 0: 0x300 is allowed
-    if (s.empty() || *end != '\0' || errno != 0 || v < lo || v > hi) return error(key, want);
-    *out = v;
+    const ParsedInteger v = parse_config_integer(n.Scalar(), hex);
+    if (!v.ok || v.value < lo || v.value > hi) return error(key, want + because(v.why));
+    *out = v.value;
     return Status::ok();
   }
   template <typename T>
@@ -97,15 +98,11 @@ class Section {
     std::snprintf(range, sizeof range, "%s%g..%g", lo_open ? "above " : "", lo, hi);
     const std::string want = std::string("expected a number ") + range + ", got " + shown(n);
     if (!n.IsScalar()) return error(key, want);
-    const std::string& s = n.Scalar();
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v) || v < lo || v > hi ||
-        (lo_open && v == lo)) {
-      return error(key, want);
+    const ParsedNumber v = parse_config_number(n.Scalar());
+    if (!v.ok || v.value < lo || v.value > hi || (lo_open && v.value == lo)) {
+      return error(key, want + because(v.why));
     }
-    *out = v;
+    *out = v.value;
     return Status::ok();
   }
   Status number(const char* key, double lo, double hi, bool lo_open, float* out,
@@ -237,12 +234,11 @@ Status parse_footprint(const Section& s, nav::Footprint& fp) {
     }
     for (std::size_t k = 0; k < 2; ++k) {
       const std::string& t = p[k].Scalar();
-      char* end = nullptr;
-      const double v = std::strtod(t.c_str(), &end);
-      if (t.empty() || *end != '\0' || !std::isfinite(v) || std::fabs(v) > 10.0) {
-        return s.error(key, "expected a number -10..10, got \"" + t + "\"");
+      const ParsedNumber v = parse_config_number(t);
+      if (!v.ok || std::fabs(v.value) > 10.0) {
+        return s.error(key, "expected a number -10..10, got \"" + t + "\"" + because(v.why));
       }
-      fp.xy[i][k] = static_cast<float>(v);
+      fp.xy[i][k] = static_cast<float>(v.value);
     }
   }
   const Status v = nav::validate_footprint(fp);
@@ -325,13 +321,11 @@ Status parse_realtime(const Section& s, RealtimeConfig& r) {
   for (std::size_t i = 0; i < n.size(); ++i) {
     const YAML::Node c = n[i];
     const std::string key = "cpu_affinity[" + std::to_string(i) + "]";
-    const std::string t = c.IsScalar() ? c.Scalar() : "";
-    char* end = nullptr;
-    const long v = std::strtol(t.c_str(), &end, 10);
-    if (t.empty() || *end != '\0' || v < 0 || v > 1023) {
-      return s.error(key, "expected a CPU number 0..1023, got " + shown(c));
+    const ParsedInteger v = parse_config_integer(c.IsScalar() ? c.Scalar() : "", false);
+    if (!c.IsScalar() || !v.ok || v.value < 0 || v.value > 1023) {
+      return s.error(key, "expected a CPU number 0..1023, got " + shown(c) + because(v.why));
     }
-    r.cpu_affinity.push_back(static_cast<int>(v));
+    r.cpu_affinity.push_back(static_cast<int>(v.value));
   }
   return Status::ok();
 }
@@ -399,12 +393,10 @@ Result<DaemonConfig> parse_daemon_config(std::string_view text, const std::strin
 }
 
 Result<DaemonConfig> read_daemon_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return not_found(path + ": cannot open the configuration file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return io_error(path + ": cannot read the configuration file");
-  return parse_daemon_config(text.str(), path);
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes,
+                           read_input_file(path, kMaxDaemonConfigBytes));
+  return parse_daemon_config(
+      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path);
 }
 
 }  // namespace panonav::app

@@ -3,7 +3,9 @@
 // mount and sectors (nav::FreeSpaceOptions), CAN, health limits, logging and real-time
 // settings. Every key is optional (the default stands); an unknown key, a repeated key or a
 // value of the wrong type or range is an error naming the key's path, e.g.
-//   panonav.yaml: can.base_id: expected an integer 0..0x7FF, got "x"
+//   panonav.yaml: can.base_id: expected an integer 0x0..0x7FC, got "x"
+// Integers are decimal without a leading zero (hex only for can.base_id), numbers decimal:
+// daemon_config_numbers.hpp says why.
 // Load-time only: parsing allocates.
 #pragma once
 
@@ -88,7 +90,13 @@ struct DaemonConfig {
 // Parses YAML `text`; `name` (usually the path) prefixes every error.
 Result<DaemonConfig> parse_daemon_config(std::string_view text, const std::string& name);
 
-// Reads and parses the file at `path`.
+// The largest configuration file read: 25 times the complete example (config/panonav.yaml,
+// every key with its comment, 2.5 KB), so no real configuration comes near it, while a wrong
+// path (a log, an image, a device) is refused before it is read and yaml-cpp's tree stays small.
+inline constexpr std::uint64_t kMaxDaemonConfigBytes = 64 * 1024;
+
+// Reads and parses the file at `path`: a regular file of at most kMaxDaemonConfigBytes, opened
+// without blocking (a FIFO or device is refused at once, naming the path and what it is).
 Result<DaemonConfig> read_daemon_config(const std::string& path);
 
 // False when the build has no yaml-cpp (the parsers then answer Unsupported).

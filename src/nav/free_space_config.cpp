@@ -3,10 +3,12 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
 #include <numbers>
 #include <set>
-#include <sstream>
+#include <vector>
+
+#include "base/file_io.hpp"
 
 namespace panonav::nav {
 namespace {
@@ -157,11 +159,12 @@ Result<FreeSpaceOptions> parse_free_space_config(std::string_view text, const st
 }
 
 Result<FreeSpaceOptions> read_free_space_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return not_found("cannot open config file '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_free_space_config(ss.str(), path);
+  // A dozen `key = value` lines make a complete file; 64 KiB refuses a wrong path (a log, an
+  // image, /dev/zero) before it is read, as for the daemon's configuration.
+  constexpr std::uint64_t kMaxBytes = 64 * 1024;
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes, read_input_file(path, kMaxBytes));
+  return parse_free_space_config(
+      std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path);
 }
 
 }  // namespace panonav::nav

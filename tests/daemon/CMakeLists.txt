@@ -36,3 +36,13 @@ if(PANONAV_WITH_IMAGE_IO)
                              PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
   add_dependencies(daemon_replay_faults_test panonav_cli)
 endif()
+# Reliability: the signal table, the non-blocking log, the CAN log file, the configuration files.
+panonav_add_test(daemon_io_test daemon_signals_test.cpp log_queue_test.cpp can_log_file_test.cpp
+                 config_file_test.cpp LINK panonav_daemon)
+if(PANONAV_WITH_IMAGE_IO)
+  # `panonav run` and every signal whose default action would end it; broken and stalled stderr.
+  panonav_add_test(daemon_signal_test signal_cli_test.cpp LINK panonav_daemon)
+  target_link_libraries(daemon_signal_test PRIVATE panonav_firmware_if)
+  target_compile_definitions(daemon_signal_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
+  add_dependencies(daemon_signal_test panonav_cli)
+endif()

@@ -115,8 +115,119 @@ TEST(DaemonConfig, IntegerOutOfRange) {
             "test.yaml: can.base_id: expected an integer 0x0..0x7FC, got \"0x7FE\"");
   EXPECT_EQ(error_of("sectors: {count: 361}"),
             "test.yaml: sectors.count: expected an integer 1..360, got \"361\"");
-  EXPECT_EQ(error_of("camera: {buffers: 1.5}"),
-            "test.yaml: camera.buffers: expected an integer 2..32, got \"1.5\"");
+  EXPECT_EQ(error_of("camera: {buffers: 1.5}")
+                .rfind("test.yaml: camera.buffers: expected an integer 2..32, got \"1.5\"", 0),
+            0u);
+}
+
+// yaml-cpp (YAML 1.1) and strtoll(..., 0) read a leading zero as octal: "stall_ms: 0100" was
+// 64 ms and "09" a confusing refusal. In a safety configuration an ambiguous spelling is refused
+// with the key and the reason, never guessed.
+TEST(DaemonConfig, IntegersAreDecimalWithoutLeadingZeros) {
+  for (const char* v : {"0100", "09", "00", "-010", "0010"}) {
+    const std::string e = error_of(std::string("health: {stall_ms: ") + v + "}");
+    EXPECT_EQ(e.rfind(std::string("test.yaml: health.stall_ms: expected an integer 10..600000, "
+                                  "got \"") +
+                          v + "\" (",
+                      0),
+              0u)
+        << e;
+    EXPECT_NE(e.find("leading zero"), std::string::npos) << e;
+    EXPECT_NE(e.find("octal"), std::string::npos) << e;
+  }
+  auto ok = parse_daemon_config("health: {stall_ms: 100, latency_budget_ms: 0}", "t.yaml");
+  ASSERT_TRUE(ok.is_ok()) << ok.status().to_string();
+  EXPECT_EQ(ok->health.stall_ms, 100);
+  EXPECT_EQ(ok->health.latency_budget_ms, 0);
+  const std::string affinity = error_of("realtime: {cpu_affinity: [1, 02]}");
+  EXPECT_EQ(affinity.rfind("test.yaml: realtime.cpu_affinity[1]: expected a CPU number 0..1023, "
+                           "got \"02\" (",
+                           0),
+            0u)
+      << affinity;
+}
+
+TEST(DaemonConfig, IntegersRefuseOtherSpellings) {
+  struct Case {
+    const char* value;
+    const char* why;  // part of the reason given
+  };
+  for (const Case& c :
+       {Case{"0x10", "hexadecimal"}, Case{"0X10", "hexadecimal"}, Case{"+5", "'+'"},
+        Case{"1e3", "digits only"}, Case{"100.0", "digits only"}, Case{"1_000", "digits only"}}) {
+    const std::string e = error_of(std::string("health: {stall_ms: ") + c.value + "}");
+    EXPECT_EQ(e.rfind(std::string("test.yaml: health.stall_ms: expected an integer 10..600000, "
+                                  "got \"") +
+                          c.value + "\"",
+                      0),
+              0u)
+        << e;
+    EXPECT_NE(e.find(c.why), std::string::npos) << c.value << ": " << e;
+  }
+}
+
+TEST(DaemonConfig, IntegersBeyondTheirTypeAreRefused) {
+  // Beyond long long, beyond int (a wrap would give 1), beyond uint32_t (a wrap would give 0x300).
+  EXPECT_EQ(error_of("health: {stall_ms: 99999999999999999999}"),
+            "test.yaml: health.stall_ms: expected an integer 10..600000, got "
+            "\"99999999999999999999\"");
+  EXPECT_EQ(error_of("sectors: {count: 4294967297}"),
+            "test.yaml: sectors.count: expected an integer 1..360, got \"4294967297\"");
+  EXPECT_EQ(error_of("can: {base_id: 0x100000300}"),
+            "test.yaml: can.base_id: expected an integer 0x0..0x7FC, got \"0x100000300\"");
+  EXPECT_EQ(error_of("can: {base_id: -1}"),
+            "test.yaml: can.base_id: expected an integer 0x0..0x7FC, got \"-1\"");
+}
+
+// can.base_id documents hex (CAN IDs are written so); it takes decimal too.
+TEST(DaemonConfig, BaseIdTakesHex) {
+  for (const auto& [text, want] : {std::pair<const char*, unsigned>{"0x300", 0x300},
+                                   {"0X1a0", 0x1A0},
+                                   {"768", 768},
+                                   {"0", 0},
+                                   {"0x7FC", 0x7FC}}) {
+    auto c = parse_daemon_config(std::string("can: {base_id: ") + text + "}", "t.yaml");
+    ASSERT_TRUE(c.is_ok()) << text << ": " << c.status().to_string();
+    EXPECT_EQ(c->can.base_id, want) << text;
+  }
+  for (const char* bad : {"0x", "-0x10", "0x+10", "0x1g", "0300", "+0x10"}) {
+    const std::string e = error_of(std::string("can: {base_id: ") + bad + "}");
+    EXPECT_EQ(
+        e.rfind(std::string("test.yaml: can.base_id: expected an integer 0x0..0x7FC, got \"") +
+                    bad + "\"",
+                0),
+        0u)
+        << e;
+  }
+}
+
+// The same rule for numbers: strtod read "0x10" as 16 and "010" as 10 where YAML 1.1 says 8.
+TEST(DaemonConfig, NumbersAreDecimal) {
+  for (const char* bad : {"0x10", "010", "010.5", "+2", "1e", ".", "-", "1.2.3", "infinity"}) {
+    const std::string e = error_of(std::string("logging: {stats_period_s: ") + bad + "}");
+    EXPECT_EQ(e.rfind(std::string("test.yaml: logging.stats_period_s: expected a number 0..86400, "
+                                  "got \"") +
+                          bad + "\"",
+                      0),
+              0u)
+        << e;
+  }
+  for (const auto& [text, want] : {std::pair<const char*, double>{"0", 0},
+                                   {"0.5", 0.5},
+                                   {".5", 0.5},
+                                   {"5.", 5},
+                                   {"1e3", 1000},
+                                   {"2.5E-1", 0.25},
+                                   {"10", 10}}) {
+    auto c = parse_daemon_config(std::string("logging: {stats_period_s: ") + text + "}", "t.yaml");
+    ASSERT_TRUE(c.is_ok()) << text << ": " << c.status().to_string();
+    EXPECT_DOUBLE_EQ(c->logging.stats_period_s, want) << text;
+  }
+  EXPECT_NE(error_of("sectors: {footprint: [[0x1, 0.2], [-0.3, 0.2], [-0.3, -0.2]]}")
+                .find("sectors.footprint[0]: expected a number -10..10, got \"0x1\""),
+            std::string::npos);
+  EXPECT_NE(error_of("mount: {height_m: 1e400}").find("mount.height_m: expected a number"),
+            std::string::npos);
 }
 
 TEST(DaemonConfig, UnknownKeysAtEveryLevel) {

@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -212,6 +213,45 @@ TEST(RunCli, BadConfigIsRefusedWithItsKey) {
   EXPECT_EQ(ok.code, 0) << ok.out;
 }
 
+// What --config names must be a regular file of at most 64 KiB, refused at once otherwise,
+// naming the path and what it is. A folder was "configuration OK", /dev/zero grew until
+// std::bad_alloc (the memory limit keeps that from taking the machine) and a FIFO hung.
+TEST(RunCli, ConfigThatIsNotAFileIsRefusedAtOnce) {
+  const std::string dir = temp_dir("config_kinds");
+  const std::string fifo = dir + "/config.fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const struct {
+    std::string path;
+    const char* what;
+  } cases[] = {{dir, "is a folder"}, {"/dev/zero", "is a character device"}, {fifo, "is a FIFO"}};
+  for (const auto& c : cases) {
+    const auto r = panonav::testing::run_command("ulimit -v 4000000; timeout 20 " + kBin +
+                                                 " run --config " + c.path + " --check");
+    EXPECT_EQ(r.code, 1) << c.path << ": " << r.out;
+    EXPECT_NE(r.out.find(c.path + ": " + c.what + ", expected a regular file"), std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("configuration OK"), std::string::npos) << r.out;
+  }
+}
+
+// The CAN log is never written through a symlink: refused at start-up, naming the path, the
+// link's target untouched.
+TEST(RunCli, SymlinkedCanLogIsRefusedAtStartup) {
+  const std::string dir = temp_dir("symlinked_log");
+  std::ofstream(dir + "/precious") << "keep me\n";
+  std::filesystem::create_symlink(dir + "/precious", dir + "/can.log");
+  std::ofstream(dir + "/run.yaml") << "camera: {backend: replay, device: " << kScenes << "}\n"
+                                   << "model: {path: " << kTinyModel << ", threads: 1}\n"
+                                   << "can: {backend: log, log_path: " << dir << "/can.log}\n";
+  const auto r =
+      panonav::testing::run_command("timeout 60 " + kBin + " run --config " + dir + "/run.yaml");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find(dir + "/can.log: is a symlink"), std::string::npos) << r.out;
+  std::ifstream in(dir + "/precious");
+  const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(kept, "keep me\n");
+}
+
 TEST(RunCli, PrecisionMustMatchTheWeights) {
   const std::string dir = temp_dir("precision");
   std::ofstream(dir + "/p.yaml") << "camera: {backend: replay, device: " << kScenes << "}\n"
@@ -299,6 +339,8 @@ std::string run_and_signal(int sig, const std::string& name, bool notify = false
   EXPECT_NE(text.find(sig == SIGINT ? "SIGINT: stopping" : "SIGTERM: stopping"), std::string::npos)
       << text;
   EXPECT_NE(text.find("stats "), std::string::npos) << "statistics are logged: " << text;
+  // The start-up line says where the frames go: the log, not an interface nothing is sent on.
+  EXPECT_NE(text.find(", CAN log " + log + " (as can0)"), std::string::npos) << text;
 
   int bad = 0;
   const Decoded d = decode(read_log(log, &bad));
