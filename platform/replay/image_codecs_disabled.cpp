@@ -16,15 +16,18 @@ bool codecs_available() {
   return false;
 }
 
-Result<vision::RgbImage> decode_png(std::span<const std::uint8_t>, const std::string& name) {
+Result<vision::RgbImage> decode_png(std::span<const std::uint8_t>, const std::string& name,
+                                    const ImageLimits&) {
   return no_codecs(name);
 }
 
-Result<vision::RgbImage> decode_jpeg(std::span<const std::uint8_t>, const std::string& name) {
+Result<vision::RgbImage> decode_jpeg(std::span<const std::uint8_t>, const std::string& name,
+                                     const ImageLimits&) {
   return no_codecs(name);
 }
 
-Status encode_png_file(const std::string& path, const std::uint8_t*, int, int, std::size_t, int) {
+Status encode_png_file(const std::string& path, const std::uint8_t*, int, int, std::size_t, int,
+                       std::span<const std::string>) {
   return no_codecs(path);
 }
 

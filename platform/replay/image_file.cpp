@@ -6,7 +6,7 @@
 #include <cstring>
 #include <vector>
 
-#include "replay/file_bytes.hpp"
+#include "base/file_io.hpp"
 #include "replay/image_codecs.hpp"
 
 namespace panonav::replay {
@@ -62,16 +62,34 @@ ImageFormat detect_image_format(std::span<const std::uint8_t> head) {
   return ImageFormat::kUnknown;
 }
 
-Result<vision::RgbImage> decode_image(std::span<const std::uint8_t> bytes,
-                                      const std::string& name) {
+namespace detail {
+
+bool fits_limits(std::uint64_t width, std::uint64_t height, const ImageLimits& limits) {
+  // The sides are bounded first, so their product cannot overflow.
+  return width <= limits.max_side && height <= limits.max_side &&
+         width * height <= limits.max_pixels;
+}
+
+Status too_large(const std::string& name, std::uint64_t width, std::uint64_t height,
+                 const ImageLimits& limits) {
+  return invalid_argument(name + ": declares " + std::to_string(width) + "x" +
+                          std::to_string(height) + " pixels, beyond the limit of " +
+                          std::to_string(limits.max_pixels) + " pixels and " +
+                          std::to_string(limits.max_side) + " per side");
+}
+
+}  // namespace detail
+
+Result<vision::RgbImage> decode_image(std::span<const std::uint8_t> bytes, const std::string& name,
+                                      const ImageLimits& limits) {
   if (!detail::codecs_available()) {
     return unsupported(name + ": this build has no PNG/JPEG support (PANONAV_WITH_IMAGE_IO=OFF)");
   }
   switch (detect_image_format(bytes)) {
     case ImageFormat::kPng:
-      return detail::decode_png(bytes, name);
+      return detail::decode_png(bytes, name, limits);
     case ImageFormat::kJpeg:
-      return detail::decode_jpeg(bytes, name);
+      return detail::decode_jpeg(bytes, name, limits);
     case ImageFormat::kUnknown:
       break;
   }
@@ -84,22 +102,26 @@ Result<vision::RgbImage> decode_image(std::span<const std::uint8_t> bytes,
                      ")");
 }
 
-Result<vision::RgbImage> read_image_file(const std::string& path) {
-  PANONAV_ASSIGN_OR_RETURN(const std::vector<std::uint8_t> bytes, read_file_bytes(path));
-  return decode_image(bytes, path);
+Result<vision::RgbImage> read_image_file(const std::string& path, const ImageLimits& limits) {
+  PANONAV_ASSIGN_OR_RETURN(const std::vector<std::uint8_t> bytes,
+                           read_input_file(path, kMaxImageFileBytes));
+  return decode_image(bytes, path, limits);
 }
 
-Status write_png_rgb(const std::string& path, vision::ImageView image) {
+Status write_png_rgb(const std::string& path, vision::ImageView image,
+                     std::span<const std::string> inputs) {
   PANONAV_RETURN_IF_ERROR(check_view(path, image.data, image.width, image.height, image.row_stride,
                                      static_cast<std::size_t>(image.width) * vision::kRgbChannels));
   return detail::encode_png_file(path, image.data, image.width, image.height, image.row_stride,
-                                 vision::kRgbChannels);
+                                 vision::kRgbChannels, inputs);
 }
 
-Status write_png_gray(const std::string& path, vision::GrayView image) {
+Status write_png_gray(const std::string& path, vision::GrayView image,
+                      std::span<const std::string> inputs) {
   PANONAV_RETURN_IF_ERROR(check_view(path, image.data, image.width, image.height, image.row_stride,
                                      static_cast<std::size_t>(image.width)));
-  return detail::encode_png_file(path, image.data, image.width, image.height, image.row_stride, 1);
+  return detail::encode_png_file(path, image.data, image.width, image.height, image.row_stride, 1,
+                                 inputs);
 }
 
 }  // namespace panonav::replay

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string_view>
 
-#include "replay/file_bytes.hpp"
+#include "base/file_io.hpp"
 
 namespace panonav::replay {
 namespace {
@@ -261,8 +261,8 @@ Result<NpyArray> parse_npy(std::span<const std::uint8_t> bytes, const std::strin
   return a;
 }
 
-Result<NpyArray> read_npy(const std::string& path) {
-  PANONAV_ASSIGN_OR_RETURN(const std::vector<std::uint8_t> bytes, read_file_bytes(path));
+Result<NpyArray> read_npy(const std::string& path, std::uint64_t max_bytes) {
+  PANONAV_ASSIGN_OR_RETURN(const std::vector<std::uint8_t> bytes, read_input_file(path, max_bytes));
   return parse_npy(bytes, path);
 }
 
@@ -299,20 +299,20 @@ Result<std::vector<std::uint8_t>> encode_npy(NpyDtype dtype, std::span<const std
 }
 
 Status write_npy_f32(const std::string& path, std::span<const std::size_t> shape,
-                     std::span<const float> data) {
+                     std::span<const float> data, std::span<const std::string> inputs) {
   const auto bytes = std::as_bytes(data);
   Result<std::vector<std::uint8_t>> file =
       encode_npy(NpyDtype::kFloat32, shape,
                  {reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()});
   if (!file) return Status(file.status().code(), path + ": " + file.status().message());
-  return write_file_bytes(path, *file);
+  return write_output_file(path, *file, inputs);
 }
 
 Status write_npy_u8(const std::string& path, std::span<const std::size_t> shape,
-                    std::span<const std::uint8_t> data) {
+                    std::span<const std::uint8_t> data, std::span<const std::string> inputs) {
   Result<std::vector<std::uint8_t>> file = encode_npy(NpyDtype::kUint8, shape, data);
   if (!file) return Status(file.status().code(), path + ": " + file.status().message());
-  return write_file_bytes(path, *file);
+  return write_output_file(path, *file, inputs);
 }
 
 }  // namespace panonav::replay

@@ -3,6 +3,7 @@
 // only setjmp of each direction is in one function that holds nothing with a destructor, so the
 // jump skips no C++ cleanup; everything else turns the outcome into a Status.
 #include <png.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <csetjmp>
@@ -10,10 +11,18 @@
 #include <cstring>
 #include <utility>
 
+#include "base/file_io.hpp"
 #include "replay/image_codecs.hpp"
 
 namespace panonav::replay::detail {
 namespace {
+
+// Any one chunk libpng buffers whole (PLTE, tRNS, and whatever a later libpng reads itself):
+// libpng's own default, set here so that it holds whatever libpng was built with. Pixel data
+// (IDAT) is streamed and bounded by the image size.
+constexpr png_alloc_size_t kMaxChunkBytes = 8000000;
+// Ancillary chunks libpng keeps; none are kept (see decode_guarded), this bounds a change.
+constexpr png_uint_32 kMaxCachedChunks = 128;
 
 struct PngState {
   std::jmp_buf jump;
@@ -23,9 +32,38 @@ struct PngState {
   const std::uint8_t* bytes = nullptr;
   std::size_t size = 0;
   std::size_t pos = 0;
+  // Reading: the declared size when it is beyond the limits.
+  const ImageLimits* limits = nullptr;
+  bool too_large = false;
+  png_uint_32 declared_width = 0, declared_height = 0;
   // Reading: why the image could not be allocated (then the error is not the file's fault).
   Status alloc_status;
+  // Writing: the temporary file.
+  std::FILE* out = nullptr;
 };
+
+std::uint32_t read_be32(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         std::uint32_t{p[3]};
+}
+
+// The size IHDR declares, read before libpng so that a size beyond the limits is reported as
+// such: libpng's own check of its user limits fails with a bare "exceeds user limit". IHDR is
+// the first chunk of every PNG and 13 bytes long; its CRC is checked here too, so that a damaged
+// header is still reported (by libpng) as corrupt rather than as too large.
+bool peek_declared_size(std::span<const std::uint8_t> bytes, png_uint_32* width,
+                        png_uint_32* height) {
+  constexpr std::size_t kIhdr = 8, kIhdrEnd = kIhdr + 8 + 13 + 4;
+  if (bytes.size() < kIhdrEnd || read_be32(bytes.data() + kIhdr) != 13 ||
+      std::memcmp(bytes.data() + kIhdr + 4, "IHDR", 4) != 0) {
+    return false;
+  }
+  const uLong crc = crc32(0L, bytes.data() + kIhdr + 4, 4 + 13);
+  if (crc != read_be32(bytes.data() + kIhdrEnd - 4)) return false;
+  *width = read_be32(bytes.data() + kIhdr + 8);
+  *height = read_be32(bytes.data() + kIhdr + 12);
+  return true;
+}
 
 [[noreturn]] void on_png_error(png_structp png, png_const_charp message) {
   auto* state = static_cast<PngState*>(png_get_error_ptr(png));
@@ -68,9 +106,33 @@ bool allocate_image(PngState* state, vision::RgbImage* image, png_uint_32 width,
 bool decode_guarded(png_structp png, png_infop info, PngState* state, vision::RgbImage* image) {
   if (setjmp(state->jump) != 0) return false;
   png_set_read_fn(png, state, read_from_memory);
+  // Only the pixels are used (no gamma, background or colour profile is applied), so every
+  // ancillary chunk but tRNS is skipped unread. libpng would otherwise allocate a text, EXIF or
+  // ICC chunk's declared length before reading it, warning only when that is beyond its chunk
+  // limit: 195 bytes declaring a 486 MB eXIf chunk made it reserve 486 MB.
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
+  // Backstops for the checks below: libpng refuses a wider or taller IHDR itself, and bounds the
+  // memory it would take for the chunks it still reads.
+  png_set_user_limits(png, state->limits->max_side, state->limits->max_side);
+  png_set_chunk_malloc_max(png, kMaxChunkBytes);
+  png_set_chunk_cache_max(png, kMaxCachedChunks);
+#ifdef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
+  // Fuzzing only (tests/fuzz/fuzz_png.cpp): a mutated chunk would almost always stop at its CRC
+  // or the zlib checksum, and the fuzzer would never get past the first chunk it changed.
+  png_set_crc_action(png, PNG_CRC_QUIET_USE, PNG_CRC_QUIET_USE);
+  png_set_option(png, PNG_IGNORE_ADLER32, PNG_OPTION_ON);
+#endif
   png_read_info(png, info);
-  const png_uint_32 width = png_get_image_width(png, info);
-  const png_uint_32 height = png_get_image_height(png, info);
+  png_uint_32 width = 0, height = 0;
+  int bit_depth = 0, color_type = 0;
+  png_get_IHDR(png, info, &width, &height, &bit_depth, &color_type, nullptr, nullptr, nullptr);
+  // Before png_read_update_info and the image, which allocate rows for the declared size.
+  if (!fits_limits(width, height, *state->limits)) {
+    state->too_large = true;
+    state->declared_width = width;
+    state->declared_height = height;
+    return false;
+  }
   // Every colour type and depth becomes 8-bit RGB: palettes and low-depth grey expand to 8 bits
   // (tRNS to alpha, which is then dropped), 16-bit samples are rounded rather than truncated.
   png_set_expand(png);
@@ -94,11 +156,21 @@ bool decode_guarded(png_structp png, png_infop info, PngState* state, vision::Rg
   return true;
 }
 
-bool encode_guarded(png_structp png, png_infop info, PngState* state, std::FILE* file,
-                    const std::uint8_t* data, int width, int height, std::size_t row_stride,
-                    int channels) {
+// libpng's own writer reports a failed fwrite as a bare "Write Error"; this one says why.
+void write_to_file(png_structp png, png_bytep data, std::size_t n) {
+  auto* state = static_cast<PngState*>(png_get_io_ptr(png));
+  if (std::fwrite(data, 1, n, state->out) != n) png_error(png, std::strerror(errno));
+}
+
+void flush_file(png_structp png) {
+  auto* state = static_cast<PngState*>(png_get_io_ptr(png));
+  if (std::fflush(state->out) != 0) png_error(png, std::strerror(errno));
+}
+
+bool encode_guarded(png_structp png, png_infop info, PngState* state, const std::uint8_t* data,
+                    int width, int height, std::size_t row_stride, int channels) {
   if (setjmp(state->jump) != 0) return false;
-  png_init_io(png, file);
+  png_set_write_fn(png, state, write_to_file, flush_file);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -116,10 +188,17 @@ bool codecs_available() {
   return true;
 }
 
-Result<vision::RgbImage> decode_png(std::span<const std::uint8_t> bytes, const std::string& name) {
+Result<vision::RgbImage> decode_png(std::span<const std::uint8_t> bytes, const std::string& name,
+                                    const ImageLimits& limits) {
+  png_uint_32 declared_width = 0, declared_height = 0;
+  if (peek_declared_size(bytes, &declared_width, &declared_height) &&
+      !fits_limits(declared_width, declared_height, limits)) {
+    return too_large(name, declared_width, declared_height, limits);
+  }
   PngState state;
   state.bytes = bytes.data();
   state.size = bytes.size();
+  state.limits = &limits;
   png_structp png =
       png_create_read_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
   if (png == nullptr) return resource_exhausted(name + ": libpng could not start");
@@ -135,27 +214,30 @@ Result<vision::RgbImage> decode_png(std::span<const std::uint8_t> bytes, const s
   if (!state.alloc_status.is_ok()) {
     return Status(state.alloc_status.code(), name + ": " + state.alloc_status.message());
   }
+  if (state.too_large) {
+    return too_large(name, state.declared_width, state.declared_height, limits);
+  }
   if (state.truncated) return data_loss(name + ": truncated PNG (" + state.message + ")");
   return data_loss(name + ": corrupt PNG: " + state.message);
 }
 
 Status encode_png_file(const std::string& path, const std::uint8_t* data, int width, int height,
-                       std::size_t row_stride, int channels) {
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) return io_error(path + ": cannot create: " + std::strerror(errno));
+                       std::size_t row_stride, int channels, std::span<const std::string> inputs) {
+  // Destroyed without commit() on any failure below, which removes the temporary file.
+  PANONAV_ASSIGN_OR_RETURN(AtomicOutputFile file, AtomicOutputFile::create(path, inputs));
   PngState state;
+  state.out = file.stream();
   png_structp png =
       png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
   png_infop info = png == nullptr ? nullptr : png_create_info_struct(png);
-  bool ok = info != nullptr;
-  if (ok) ok = encode_guarded(png, info, &state, file, data, width, height, row_stride, channels);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    return resource_exhausted(path + ": libpng could not start");
+  }
+  const bool ok = encode_guarded(png, info, &state, data, width, height, row_stride, channels);
   png_destroy_write_struct(&png, &info);
-  const bool closed = std::fclose(file) == 0;
-  if (ok && closed) return Status::ok();
-  std::remove(path.c_str());
-  if (!ok && png == nullptr) return resource_exhausted(path + ": libpng could not start");
-  return io_error(path + ": writing PNG failed: " +
-                  (ok ? std::string(std::strerror(errno)) : std::string(state.message)));
+  if (!ok) return io_error(path + ": writing PNG failed: " + state.message);
+  return file.commit();
 }
 
 }  // namespace panonav::replay::detail

@@ -15,6 +15,7 @@
 
 #include "base/aligned_buffer.hpp"
 #include "vision/jpeg_arena_memory.hpp"
+#include "vision/mjpeg_decoder_warnings.hpp"
 
 namespace panonav::vision {
 namespace {
@@ -25,7 +26,18 @@ constexpr std::size_t kPermanentBytes = 64 * 1024;
 // range-limit tables) with room to spare.
 constexpr std::size_t kImageFixedBytes = 1024 * 1024;
 
-enum class Failure { kNone, kCorrupt, kTruncated, kWrongSize, kTablesOnly, kChannels };
+// Progressive scans allowed in one frame; libjpeg's default progression has 10 (colour) or 6.
+constexpr int kMaxScans = 100;
+
+enum class Failure {
+  kNone,
+  kCorrupt,
+  kTruncated,
+  kWrongSize,
+  kTablesOnly,
+  kChannels,
+  kTooManyScans
+};
 
 const std::uint8_t kFakeEoi[2] = {0xFF, JPEG_EOI};
 
@@ -36,6 +48,7 @@ struct MjpegState {
   jpeg_error_mgr err;  // first, so that cinfo->err can be cast back to the whole state
   std::jmp_buf jump;
   jpeg_source_mgr src;
+  jpeg_progress_mgr progress;
   jpeg_decompress_struct cinfo;
   jpeg_memory_mgr* stock_memory = nullptr;
   detail::JpegArenaMemory memory;
@@ -69,18 +82,29 @@ detail::MjpegState* state_of(j_common_ptr cinfo) {
   std::longjmp(s->jump, 1);
 }
 
-// libjpeg only warns about damaged entropy-coded data and fills in the rest of the image with
-// grey; a damaged camera frame must fail instead of reaching the network. Only warnings that
-// leave the pixels intact are let through.
+// libjpeg only warns about damaged data and decodes something else in its place (grey, zeros,
+// standard tables); a damaged camera frame must fail instead of reaching the network. Only the
+// warnings after which the pixels cannot differ are let through (mjpeg_decoder_warnings.hpp).
 void on_message(j_common_ptr cinfo, int level) {
   if (level >= 0) return;  // trace messages
   const int code = cinfo->err->msg_code;
-  if (code == JWRN_EXTRANEOUS_DATA || code == JWRN_JFIF_MAJOR || code == JWRN_ADOBE_XFORM) {
+  if (detail::jpeg_warning_is_harmless(code)) {
     ++cinfo->err->num_warnings;
     return;
   }
   if (code == JWRN_JPEG_EOF) state_of(cinfo)->failure = Failure::kTruncated;
   on_error(cinfo);
+}
+
+// Called between the iMCU rows and scans of a multi-scan frame while libjpeg buffers it: each
+// scan is a pass over the whole frame, so a frame of thousands of tiny scans would stall the
+// camera loop for seconds.
+void on_progress(j_common_ptr cinfo) {
+  detail::MjpegState* s = state_of(cinfo);
+  if (reinterpret_cast<j_decompress_ptr>(cinfo)->input_scan_number > kMaxScans) {
+    s->failure = Failure::kTooManyScans;
+    std::longjmp(s->jump, 1);
+  }
 }
 
 void src_init(j_decompress_ptr) {}
@@ -223,6 +247,9 @@ Result<MjpegDecoder> MjpegDecoder::create(const MjpegDecoderOptions& options) {
   s->src.resync_to_restart = jpeg_resync_to_restart;
   s->src.term_source = src_term;
   s->cinfo.src = &s->src;
+  s->progress = {};
+  s->progress.progress_monitor = on_progress;
+  s->cinfo.progress = &s->progress;
   return d;
 }
 
@@ -260,6 +287,9 @@ Status MjpegDecoder::decode(const std::uint8_t* data, std::size_t bytes, Mutable
       return unsupported(std::string("MJPEG frame decodes to ") + s->message + " channels");
     case Failure::kTruncated:
       return data_loss(std::string("truncated MJPEG frame (") + s->message + ")");
+    case Failure::kTooManyScans:
+      return invalid_argument("MJPEG frame has more than " + std::to_string(kMaxScans) +
+                              " progressive scans");
     case Failure::kCorrupt:
     case Failure::kNone:
       break;

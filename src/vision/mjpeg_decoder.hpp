@@ -57,8 +57,10 @@ class MjpegDecoder {
   }
 
   // Decodes one JPEG into `dst` (the output size, row stride >= its width * 3). Grayscale JPEGs
-  // come out as R = G = B. Errors: DataLoss for corrupt or truncated data, InvalidArgument for a
-  // frame of another size, Unsupported for CMYK, ResourceExhausted when the arena is too small.
+  // come out as R = G = B. Errors: DataLoss for corrupt or truncated data (every libjpeg warning
+  // that can change a pixel: mjpeg_decoder_warnings.hpp), InvalidArgument for a frame of another
+  // size or of more than 100 progressive scans, Unsupported for CMYK, ResourceExhausted when the
+  // arena is too small.
   // Allocates nothing when it succeeds; a failure allocates only its message.
   Status decode(const std::uint8_t* data, std::size_t bytes, MutableImageView dst);
 

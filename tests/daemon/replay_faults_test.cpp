@@ -75,12 +75,12 @@ TEST(ReplayFaults, TheDaemonStepsPastBadFramesToTheEndOfTheStream) {
   EXPECT_EQ(occurrences(r.out, "frame_4.png"), 1u) << r.out;
   EXPECT_NE(r.out.find("frame_4.png: 256x128"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("camera errors 2"), std::string::npos) << r.out;
+  // One scan per good frame (none fail-safe: single bad frames are no camera fault), then the
+  // stop scan.
+  EXPECT_NE(r.out.find("fail-safe scans 0"), std::string::npos) << r.out;
   const Decoded d = decoded_log(dir + "/can.log");
-  ASSERT_FALSE(d.scans.empty());
+  ASSERT_EQ(d.scans.size(), 6u);
   EXPECT_TRUE(is_stop(d.scans.back()));
-  int real = 0;
-  for (const panonav_can_scan& s : d.scans) real += !is_stop(s) && !all_unknown(s);
-  EXPECT_EQ(real, 5) << "every good frame gives a scan";
 }
 
 TEST(ReplayFaults, ReplayGoesOnAfterABadFrameAndEndsWithTheStopScan) {

@@ -102,3 +102,48 @@ panonav_add_fuzzer(fuzz_fisheye_calibration fuzz_fisheye_calibration.cpp fisheye
 target_sources(fuzz_fisheye_calibration PRIVATE
                ${PROJECT_SOURCE_DIR}/src/vision/fisheye_calibration.cpp
                ${PROJECT_SOURCE_DIR}/src/vision/fisheye_remap.cpp)
+
+# The daemon's YAML configuration (src/app/daemon_config*.cpp, with the nav checks it calls).
+# yaml-cpp itself is the system's, uninstrumented: the coverage that guides the fuzzer is that
+# of our strict walk over the tree it builds.
+find_package(yaml-cpp QUIET)
+if(yaml-cpp_FOUND)
+  panonav_add_fuzzer(fuzz_daemon_config fuzz_daemon_config.cpp daemon_config daemon_config.dict)
+  target_sources(fuzz_daemon_config PRIVATE
+                 ${PROJECT_SOURCE_DIR}/src/app/daemon_config.cpp
+                 ${PROJECT_SOURCE_DIR}/src/app/daemon_config_numbers.cpp
+                 ${PROJECT_SOURCE_DIR}/src/nav/free_space_options.cpp
+                 ${PROJECT_SOURCE_DIR}/src/nav/footprint.cpp)
+  target_include_directories(fuzz_daemon_config PRIVATE ${PROJECT_SOURCE_DIR}/firmware_if)
+  target_link_libraries(fuzz_daemon_config PRIVATE yaml-cpp)
+endif()
+
+# The PNG and JPEG file decoders (platform/replay/*_codec.cpp) and the camera's MJPEG decoder
+# with its arena memory manager (src/vision/mjpeg_decoder.cpp, jpeg_arena_memory.cpp), compiled
+# here with the fuzzer's instrumentation. libpng and libjpeg-turbo are the system's,
+# uninstrumented: the coverage that guides the fuzzer is our code's (limits, error paths, the
+# arena), while the sanitizers check what we hand those libraries and what they hand back. The
+# fuzzing-only define makes the PNG decoder ignore CRCs and zlib's checksum.
+if(PANONAV_WITH_IMAGE_IO)
+  find_package(PNG REQUIRED)
+  find_package(JPEG REQUIRED)
+  add_library(fuzz_image_codecs OBJECT
+    ${PROJECT_SOURCE_DIR}/platform/replay/image_file.cpp
+    ${PROJECT_SOURCE_DIR}/platform/replay/png_codec.cpp
+    ${PROJECT_SOURCE_DIR}/platform/replay/jpeg_codec.cpp
+    ${PROJECT_SOURCE_DIR}/src/vision/rgb_image.cpp
+    ${PROJECT_SOURCE_DIR}/src/vision/mjpeg_decoder.cpp
+    ${PROJECT_SOURCE_DIR}/src/vision/jpeg_arena_memory.cpp)
+  target_include_directories(fuzz_image_codecs PUBLIC ${PROJECT_SOURCE_DIR}/include
+                             ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/platform)
+  target_compile_definitions(fuzz_image_codecs PRIVATE FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION)
+  target_compile_options(fuzz_image_codecs PRIVATE -fsanitize=fuzzer-no-link
+                         ${PANONAV_FUZZ_SANITIZERS})
+  target_link_libraries(fuzz_image_codecs PRIVATE panonav_warnings PNG::PNG JPEG::JPEG)
+  foreach(format png jpeg)
+    panonav_add_fuzzer(fuzz_${format} fuzz_${format}.cpp ${format} ${format}.dict)
+    target_sources(fuzz_${format} PRIVATE $<TARGET_OBJECTS:fuzz_image_codecs>)
+    target_include_directories(fuzz_${format} PRIVATE ${PROJECT_SOURCE_DIR}/platform)
+    target_link_libraries(fuzz_${format} PRIVATE PNG::PNG JPEG::JPEG)
+  endforeach()
+endif()

@@ -24,3 +24,11 @@ if(TARGET panonav_replay)
 else()
   message(STATUS "tests/vision: panonav_replay is not built; golden and file tests are off")
 endif()
+
+# Issue 18's rules for image files and camera JPEGs: damaged data fails, declared sizes are
+# bounded before anything is allocated, inputs are bounded and typed before they are read, and
+# outputs are written atomically, never through a symlink or onto an input.
+if(TARGET panonav_replay AND PANONAV_WITH_IMAGE_IO)
+  panonav_add_test(replay_image_rules_test jpeg_damage_test.cpp image_size_limits_test.cpp
+                   image_file_rules_test.cpp LINK panonav_replay panonav_vision panonav_base)
+endif()

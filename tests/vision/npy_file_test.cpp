@@ -10,6 +10,7 @@
 
 #include "fixture_path.hpp"
 #include "replay/file_bytes.hpp"
+#include "scratch_dir.hpp"
 
 namespace panonav::replay {
 namespace {
@@ -199,6 +200,92 @@ TEST(NpyRead, BadMagicAndVersion) {
   bad = f;
   bad[6] = 9;
   EXPECT_EQ(parse_npy(bad, "v.npy").status().code(), StatusCode::kUnsupported);
+}
+
+// Readers are bounded and typed before they read: no hang on a FIFO, no endless read of
+// /dev/zero, no huge allocation for a file or a header that declares more than it holds.
+void expect_refused(const Status& s, const std::string& path, const std::string& what) {
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << s.to_string();
+  EXPECT_EQ(s.message().rfind(path + ": ", 0), 0u) << s.message();
+  EXPECT_NE(s.message().find(what), std::string::npos) << s.message();
+}
+
+TEST(NpyFileRules, DevZeroAFolderAndAFifoAreRefusedUnread) {
+  expect_refused(read_npy("/dev/zero").status(), "/dev/zero", "is a character device");
+  testing::ScratchDir dir;
+  expect_refused(read_npy(dir.path()).status(), dir.path(), "is a folder");
+  const std::string fifo = dir.file("depth.npy");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  Status s;
+  EXPECT_TRUE(testing::returns_within([&] { s = read_npy(fifo).status(); }, fifo, 3.0))
+      << "read_npy blocked in open()";
+  expect_refused(s, fifo, "is a FIFO");
+}
+
+TEST(NpyFileRules, AFileBeyondTheBoundIsRefusedUnread) {
+  testing::ScratchDir dir;
+  const std::string big = dir.file("depth.npy");
+  ASSERT_TRUE(testing::make_sparse_file(big, kMaxNpyFileBytes + 1));
+  expect_refused(read_npy(big).status(), big,
+                 std::to_string(kMaxNpyFileBytes + 1) + " bytes, more than the " +
+                     std::to_string(kMaxNpyFileBytes));
+  // A caller may bound it tighter.
+  ASSERT_TRUE(
+      write_npy_u8(big, std::array<std::size_t, 1>{100}, std::vector<std::uint8_t>(100)).is_ok());
+  expect_refused(read_npy(big, 99).status(), big, "more than the 99");
+  EXPECT_TRUE(read_npy(big).is_ok());
+}
+
+TEST(NpyFileRules, AHeaderDeclaringMoreThanTheFileHoldsIsRefusedBeforeAllocating) {
+  testing::ScratchDir dir;
+  const std::string path = dir.file("depth.npy");
+  // 10^10 float32 elements (40 GB) declared in a 128-byte file.
+  const std::vector<std::uint8_t> file =
+      documented_file("{'descr': '<f4', 'fortran_order': False, 'shape': (100000, 100000), }", "");
+  ASSERT_TRUE(write_file_bytes(path, file).is_ok());
+  const Result<NpyArray> r = read_npy(path);
+  EXPECT_EQ(r.status().code(), StatusCode::kDataLoss) << r.status().to_string();
+  EXPECT_NE(r.status().message().find("needs 40000000000 data bytes, file has 0"),
+            std::string::npos)
+      << r.status().message();
+}
+
+// Writers: never through a symlink or onto an input, an existing file replaced atomically.
+TEST(NpyFileRules, WritersRefuseSymlinksAndInputs) {
+  testing::ScratchDir dir;
+  const std::string target = dir.file("precious.txt");
+  const std::string link = dir.file("depth.npy");
+  testing::write_text(target, "keep me");
+  ASSERT_EQ(::symlink(target.c_str(), link.c_str()), 0);
+  const std::array<std::size_t, 1> shape = {2};
+  const float f[2] = {1.0f, 2.0f};
+  const std::uint8_t u[2] = {1, 2};
+  expect_refused(write_npy_f32(link, shape, f), link, "is a symlink");
+  expect_refused(write_npy_u8(link, shape, u), link, "is a symlink");
+  EXPECT_EQ(testing::read_text(target), "keep me");
+
+  const std::string input = dir.file("labels.npy");
+  ASSERT_TRUE(write_npy_u8(input, shape, u).is_ok());
+  const std::string before = testing::read_text(input);
+  const std::vector<std::string> inputs = {input};
+  expect_refused(write_npy_f32(input, shape, f, inputs), input, "is the input");
+  EXPECT_EQ(testing::read_text(input), before);
+  EXPECT_EQ(dir.names(), (std::set<std::string>{"depth.npy", "labels.npy", "precious.txt"}));
+}
+
+TEST(NpyFileRules, AnExistingFileIsReplacedAtomically) {
+  testing::ScratchDir dir;
+  const std::string out = dir.file("depth.npy");
+  const std::string old_copy = dir.file("old_depth.npy");
+  testing::write_text(out, "the previous run's file");
+  ASSERT_EQ(::link(out.c_str(), old_copy.c_str()), 0);
+  const float f[3] = {1.0f, 2.0f, 3.0f};
+  ASSERT_TRUE(write_npy_f32(out, std::array<std::size_t, 1>{3}, f).is_ok());
+  EXPECT_EQ(testing::read_text(old_copy), "the previous run's file");
+  const Result<NpyArray> back = read_npy(out);
+  ASSERT_TRUE(back.is_ok()) << back.status().to_string();
+  EXPECT_EQ(back->f32, (std::vector<float>{1.0f, 2.0f, 3.0f}));
+  EXPECT_EQ(dir.names(), (std::set<std::string>{"depth.npy", "old_depth.npy"}));
 }
 
 }  // namespace
