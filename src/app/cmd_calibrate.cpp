@@ -14,6 +14,7 @@
 #include "app/commands.hpp"
 #include "app/network_input.hpp"
 #include "app/replay_frames.hpp"
+#include "base/file_io.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 #include "replay/image_file.hpp"
@@ -76,8 +77,10 @@ int cmd_calibrate(const Args& args) {
     if (Status s = engine->run(input.data(), 0, &out); !s) return fail(s);
   }
 
-  std::FILE* fp = std::fopen(out_path.c_str(), "w");
-  if (fp == nullptr) return fail(io_error(out_path + ": cannot open for writing"));
+  const std::string inputs[] = {model_path};
+  auto out = AtomicOutputFile::create(out_path, inputs);
+  if (!out) return fail(out.status());
+  std::FILE* fp = out->stream();
   std::fprintf(fp, "{\"model\": %s, \"scenes\": %s, \"frames\": %zu,\n \"activations\": {",
                quoted(model_path).c_str(), quoted(dir).c_str(), frames->size());
   bool first = true;
@@ -103,7 +106,7 @@ int cmd_calibrate(const Args& args) {
     first = false;
   }
   std::fprintf(fp, "]}\n");
-  if (std::fclose(fp) != 0) return fail(io_error(out_path + ": write failed"));
+  if (Status s = out->commit(); !s) return fail(s);
   std::printf("calibrated %zu tensors over %zu frames -> %s\n", engine->activation_ranges().size(),
               frames->size(), out_path.c_str());
   return 0;

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
 #include "app/network_input.hpp"
+#include "base/file_io.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 #include "replay/image_file.hpp"
@@ -24,28 +26,41 @@
 namespace panonav::app {
 namespace {
 
-Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
+constexpr const char* kOutputs[] = {"depth.npy", "logits.npy", "labels.png", "semantic.png",
+                                    "depth.png"};
+
+// Every output is checked before the engine runs, so a bad one (a symlink, an input) leaves
+// nothing half-written; the writers check again as they replace each file.
+Status check_outputs(const std::string& dir, std::span<const std::string> inputs) {
+  for (const char* name : kOutputs) {
+    PANONAV_RETURN_IF_ERROR(check_output_path(dir + "/" + name, inputs));
+  }
+  return Status::ok();
+}
+
+Status write_outputs(const std::string& dir, const InferenceOutputs& out,
+                     std::span<const std::string> inputs) {
   const auto H = static_cast<std::size_t>(out.height);
   const auto W = static_cast<std::size_t>(out.width);
   const auto C = static_cast<std::size_t>(out.classes);
   const std::size_t depth_shape[2] = {H, W};
   PANONAV_RETURN_IF_ERROR(replay::write_npy_f32(dir + "/depth.npy", depth_shape,
-                                                std::span<const float>(out.depth, H * W)));
+                                                std::span<const float>(out.depth, H * W), inputs));
   // The engine is NHWC; the network's (and PyTorch's) output layout is C x H x W.
   std::vector<float> chw(C * H * W);
   for (std::size_t p = 0; p < H * W; ++p) {
     for (std::size_t c = 0; c < C; ++c) chw[c * H * W + p] = out.logits[p * C + c];
   }
   const std::size_t logit_shape[3] = {C, H, W};
-  PANONAV_RETURN_IF_ERROR(replay::write_npy_f32(dir + "/logits.npy", logit_shape, chw));
+  PANONAV_RETURN_IF_ERROR(replay::write_npy_f32(dir + "/logits.npy", logit_shape, chw, inputs));
 
   const vision::LabelView labels{out.labels, out.width, out.height, W};
-  PANONAV_RETURN_IF_ERROR(replay::write_png_gray(dir + "/labels.png", labels));
+  PANONAV_RETURN_IF_ERROR(replay::write_png_gray(dir + "/labels.png", labels, inputs));
 
   PANONAV_ASSIGN_OR_RETURN(vision::RgbImage semantic,
                            vision::RgbImage::create(out.width, out.height));
   PANONAV_RETURN_IF_ERROR(vision::colorize_labels(labels, semantic.mutable_view()));
-  PANONAV_RETURN_IF_ERROR(replay::write_png_rgb(dir + "/semantic.png", semantic.view()));
+  PANONAV_RETURN_IF_ERROR(replay::write_png_rgb(dir + "/semantic.png", semantic.view(), inputs));
 
   // Colour range: the 99th percentile, so one far outlier does not wash the map out.
   std::vector<float> sorted(out.depth, out.depth + H * W);
@@ -56,7 +71,7 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out) {
                            vision::RgbImage::create(out.width, out.height));
   const vision::DepthView depth{out.depth, out.width, out.height, W};
   PANONAV_RETURN_IF_ERROR(vision::colorize_depth(depth, max_m, depth_rgb.mutable_view()));
-  return replay::write_png_rgb(dir + "/depth.png", depth_rgb.view());
+  return replay::write_png_rgb(dir + "/depth.png", depth_rgb.view(), inputs);
 }
 
 }  // namespace
@@ -69,6 +84,8 @@ int cmd_infer(const Args& args) {
   const std::string& model_path = args.positional()[0];
   const std::string& image_path = args.positional()[1];
   const std::string dir = args.get("out");
+  const std::string inputs[] = {model_path, image_path};
+  if (Status s = check_outputs(dir, inputs); !s) return fail(s);
 
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
@@ -94,7 +111,7 @@ int cmd_infer(const Args& args) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return fail(io_error("cannot create output folder '" + dir + "': " + ec.message()));
-  if (Status s = write_outputs(dir, out); !s) return fail(s);
+  if (Status s = write_outputs(dir, out, inputs); !s) return fail(s);
 
   // A one-line summary: time, depth range and the most common classes.
   const std::size_t n = static_cast<std::size_t>(out.height) * out.width;

@@ -150,7 +150,8 @@ class Replayer {
                                          options.max_range_m, canvas.mutable_view()));
     char name[32];
     std::snprintf(name, sizeof name, "/%06zu_overlay.png", index);
-    return replay::write_png_rgb(out_ + name, canvas.view());
+    const std::string inputs[] = {f.image};
+    return replay::write_png_rgb(out_ + name, canvas.view(), inputs);
   }
 
   void summary(std::size_t frames) const {

@@ -607,3 +607,30 @@ TEST(Cli, CalibrateTakesAnyFolderOfPanoramasOfAnySize) {
 
 }  // namespace
 }  // namespace panonav
+
+namespace panonav {
+namespace {
+
+TEST(Cli, InferNeverWritesThroughASymlinkAndWritesNothingThen) {
+  const std::string dir = temp_dir("infer_symlink");
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir + "/target") << "precious"; }
+  std::filesystem::create_symlink(dir + "/target", dir + "/semantic.png");
+  const Outcome r = run("infer " + kModel + " " + kImage + " --out " + dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find(dir + "/semantic.png: is a symlink"), std::string::npos) << r.out;
+  std::ifstream in(dir + "/target");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), {}), "precious");
+  // Checked before anything was written: no depth.npy either.
+  EXPECT_FALSE(std::filesystem::exists(dir + "/depth.npy"));
+  // Nor may an output be the input image.
+  const std::string copy = dir + "/labels.png";
+  std::filesystem::remove(dir + "/semantic.png");
+  std::filesystem::copy_file(kImage, copy);
+  const Outcome onto = run("infer " + kModel + " " + copy + " --out " + dir);
+  EXPECT_EQ(onto.code, 1);
+  EXPECT_NE(onto.out.find("is the input"), std::string::npos) << onto.out;
+}
+
+}  // namespace
+}  // namespace panonav
