@@ -60,7 +60,8 @@ Result<std::vector<std::int64_t>> parse_timestamps(std::string_view text, const 
 }
 
 Result<std::vector<std::int64_t>> read_timestamps_file(const std::string& path) {
-  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes, read_file_bytes(path));
+  // One decimal timestamp per line: 16 MiB is over half a million frames more than any run.
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes, read_file_bytes(path, 16u << 20));
   return parse_timestamps(
       std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path);
 }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <optional>
 
+#include "base/file_io.hpp"
 #include "model/json.hpp"
 
 namespace panonav::eval {
@@ -125,19 +126,9 @@ Result<SceneMeta> parse_scene_meta(std::string_view text, const std::string& nam
 }
 
 Result<SceneMeta> read_scene_meta(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    if (errno == ENOENT) return not_found(path + ": no such file");
-    return io_error(path + ": cannot open: " + std::strerror(errno));
-  }
-  std::string text;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) return io_error(path + ": read failed");
-  return parse_scene_meta(text, path);
+  // A scene's ground truth is a few KB (72 sectors and the camera); 1 MiB is far beyond one.
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes, read_input_file(path, 1 << 20));
+  return parse_scene_meta(std::string(bytes.begin(), bytes.end()), path);
 }
 
 }  // namespace panonav::eval

@@ -8,6 +8,8 @@
 #include <iterator>
 #include <system_error>
 
+#include "base/file_io.hpp"
+
 namespace panonav::vision {
 namespace {
 
@@ -187,18 +189,9 @@ Result<FisheyeCalibration> parse_fisheye_calibration(std::string_view text, std:
 }
 
 Result<FisheyeCalibration> load_fisheye_calibration(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return not_found(path + ": cannot open the fisheye calibration");
-  std::string text;
-  char buf[4096];
-  std::size_t n = 0;
   // Calibration files are a few hundred bytes; anything past 64 KiB is not one.
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && text.size() <= 65536) text.append(buf, n);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) return io_error(path + ": read error");
-  if (text.size() > 65536) return invalid_argument(path + ": larger than 64 KiB");
-  return parse_fisheye_calibration(text, path);
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes, read_input_file(path, 65536));
+  return parse_fisheye_calibration(std::string(bytes.begin(), bytes.end()), path);
 }
 
 }  // namespace panonav::vision
