@@ -53,6 +53,13 @@ target_compile_options(panonav_warnings INTERFACE -Wall -Wextra -Werror -Wshadow
                        $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>)
 
 find_package(Threads REQUIRED)
+# Fixed-size linear algebra for the free-space geometry (src/nav; docs/DEPENDENCIES.md). Eigen is
+# header-only and the same for every architecture, so a cross build may take it from the host's
+# /usr/share (the toolchain files otherwise search only the target's root).
+set(panonav_package_mode ${CMAKE_FIND_ROOT_PATH_MODE_PACKAGE})
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ${panonav_package_mode})
 
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set(PANONAV_ARCH_X86 ON)

@@ -4,7 +4,7 @@
 # Usage: scripts/install-deps.sh [--cross] [--fuzz]
 set -euo pipefail
 pkgs=(cmake ninja-build g++ ccache pkg-config libgtest-dev googletest libbenchmark-dev
-      libpng-dev libjpeg-dev libcamera-dev libyaml-cpp-dev libsystemd-dev python3-torch
+      libeigen3-dev libpng-dev libjpeg-dev libcamera-dev libyaml-cpp-dev libsystemd-dev python3-torch
       python3-numpy python3-pil can-utils iproute2)
 for arg in "$@"; do
   case "$arg" in

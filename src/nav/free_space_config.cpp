@@ -55,6 +55,15 @@ constexpr FloatKey kFloatKeys[] = {
     {"max_range", &FreeSpaceOptions::max_range_m, 1.0f},
     {"percentile", &FreeSpaceOptions::percentile, 1.0f},
     {"temporal_alpha", &FreeSpaceOptions::temporal_alpha, 1.0f},
+    {"boundary_percentile", &FreeSpaceOptions::boundary_percentile, 1.0f},
+    {"disagreement_ratio", &FreeSpaceOptions::disagreement_ratio, 1.0f},
+    {"depth_scale_min", &FreeSpaceOptions::depth_scale_min, 1.0f},
+    {"depth_scale_max", &FreeSpaceOptions::depth_scale_max, 1.0f},
+    {"depth_scale_alpha", &FreeSpaceOptions::depth_scale_alpha, 1.0f},
+    {"scale_horizon_margin_deg", &FreeSpaceOptions::scale_horizon_margin_rad, kDegToRad},
+    {"self_mask_depression_deg", &FreeSpaceOptions::self_mask_depression_rad, kDegToRad},
+    {"mount_check_angle_deg", &FreeSpaceOptions::mount_check_angle_rad, kDegToRad},
+    {"mount_check_height", &FreeSpaceOptions::mount_check_height_m, 1.0f},
 };
 
 struct IntKey {
@@ -68,6 +77,10 @@ constexpr IntKey kIntKeys[] = {
     {"min_valid_pixels", &FreeSpaceOptions::min_valid_pixels, 0, 1 << 27},
     {"min_obstacle_pixels", &FreeSpaceOptions::min_obstacle_pixels, 1, 1 << 27},
     {"min_floor_pixels", &FreeSpaceOptions::min_floor_pixels, 1, 1 << 27},
+    {"boundary_gap", &FreeSpaceOptions::boundary_gap_px, 0, 64},
+    {"boundary_bridge", &FreeSpaceOptions::boundary_bridge_px, 0, 256},
+    {"depth_scale_min_pixels", &FreeSpaceOptions::depth_scale_min_pixels, 3, 1 << 27},
+    {"mount_check_frames", &FreeSpaceOptions::mount_check_frames, 1, 100000},
 };
 
 Status apply(FreeSpaceOptions& o, std::string_view key, std::string_view value,
@@ -112,6 +125,14 @@ Status apply(FreeSpaceOptions& o, std::string_view key, std::string_view value,
       ++f.count;
     }
     o.footprint = f;
+    return Status::ok();
+  }
+  if (key == "on_disagreement") {
+    if (value != "unknown" && value != "nearer") {
+      return invalid_argument(where + ": 'on_disagreement' needs 'unknown' or 'nearer', got '" +
+                              std::string(value) + "'");
+    }
+    o.disagree_nearer = value == "nearer";
     return Status::ok();
   }
   if (key == "floor_label" || key == "ceiling_label") {

@@ -20,7 +20,16 @@ bool finite_all(const FreeSpaceOptions& o) {
                      o.robot_height_m,
                      o.floor_tolerance_m,
                      o.max_range_m,
-                     o.percentile};
+                     o.percentile,
+                     o.boundary_percentile,
+                     o.disagreement_ratio,
+                     o.depth_scale_min,
+                     o.depth_scale_max,
+                     o.depth_scale_alpha,
+                     o.scale_horizon_margin_rad,
+                     o.self_mask_depression_rad,
+                     o.mount_check_angle_rad,
+                     o.mount_check_height_m};
   for (float x : v) {
     if (!std::isfinite(x)) return false;
   }
@@ -54,6 +63,43 @@ Status validate(const FreeSpaceOptions& o) {
   }
   if (o.temporal_alpha <= 0.0f || o.temporal_alpha > 1.0f) {
     return invalid_argument("temporal_alpha must be in (0, 1]");
+  }
+  if (o.boundary_gap_px < 0 || o.boundary_gap_px > 64 || o.boundary_bridge_px < o.boundary_gap_px ||
+      o.boundary_bridge_px > 256) {
+    return invalid_argument(
+        "boundary_gap must be in 0..64 and boundary_bridge in boundary_gap..256");
+  }
+  if (o.boundary_percentile < 0.0f || o.boundary_percentile > 50.0f) {
+    return invalid_argument("boundary_percentile must be in 0..50");
+  }
+  if (o.disagreement_ratio <= 1.0f || o.disagreement_ratio > 10.0f) {
+    return invalid_argument("disagreement_ratio must be in (1, 10]");
+  }
+  if (!(o.depth_scale_min > 0.0f && o.depth_scale_min <= 1.0f && o.depth_scale_max >= 1.0f &&
+        o.depth_scale_max <= 100.0f)) {
+    return invalid_argument("depth_scale_min must be in (0, 1] and depth_scale_max in [1, 100]");
+  }
+  if (o.depth_scale_alpha <= 0.0f || o.depth_scale_alpha > 1.0f) {
+    return invalid_argument("depth_scale_alpha must be in (0, 1]");
+  }
+  if (o.depth_scale_min_pixels < 3) return invalid_argument("depth_scale_min_pixels must be >= 3");
+  if (o.scale_horizon_margin_rad < 0.0f || o.scale_horizon_margin_rad > 1.4f) {
+    return invalid_argument("scale_horizon_margin must be in 0..80 degrees");
+  }
+  if (o.self_mask_depression_rad <= 0.0f || o.self_mask_depression_rad > 1.5707964f) {
+    return invalid_argument("self_mask_depression must be in (0, 90] degrees");
+  }
+  if (o.self_mask.data != nullptr &&
+      (o.self_mask.width <= 0 || o.self_mask.height <= 0 ||
+       o.self_mask.row_stride < static_cast<std::size_t>(o.self_mask.width))) {
+    return invalid_argument("self_mask has no size or a row stride smaller than its width");
+  }
+  if (o.mount_check_angle_rad <= 0.0f || o.mount_check_angle_rad > 1.0f) {
+    return invalid_argument("mount_check_angle must be in (0, 57] degrees");
+  }
+  if (o.mount_check_height_m < 0.0f) return invalid_argument("mount_check_height must be >= 0");
+  if (o.mount_check_frames < 1 || o.mount_check_frames > 100000) {
+    return invalid_argument("mount_check_frames must be in 1..100000");
   }
   PANONAV_RETURN_IF_ERROR(validate_footprint(o.footprint));
   if (o.floor_label == o.ceiling_label) {

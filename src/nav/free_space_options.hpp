@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "panonav/status.hpp"
+#include "vision/image.hpp"
 
 namespace panonav::nav {
 
@@ -52,6 +53,43 @@ struct FreeSpaceOptions {
   // With a footprint, each known sector reports clearance (its range less the footprint's
   // farthest extent within the sector, at least 0) instead of range from the centre.
   Footprint footprint;
+
+  // --- Floor-boundary ranging (docs/SECTORS.md, "Floor boundary") ---
+  // Non-floor pixels the upward walk of a column crosses unconditionally (mislabelled speckle).
+  int boundary_gap_px = 2;
+  // Longer non-floor gaps, up to this many pixels, are crossed only where the scaled depth puts
+  // every pixel of the gap on the floor plane (a rug, a mislabelled patch) and floor resumes.
+  int boundary_bridge_px = 12;
+  float boundary_percentile = 10.0f;  // 0..50, over the sector's columns' boundary ranges
+  // Both supported and boundary / depth obstacle ranges further apart than this factor: they
+  // disagree, and the sector is unknown, or with disagree_nearer the nearer of the two.
+  float disagreement_ratio = 1.5f;
+  bool disagree_nearer = false;
+
+  // --- Depth scale from the floor ---
+  // The per-frame scale fit is clamped to [min, max]; min = max = 1 turns the fit off.
+  float depth_scale_min = 0.25f;
+  float depth_scale_max = 4.0f;
+  // Across frames the log scale moves this fraction of the way to each frame's fit; 1: none.
+  float depth_scale_alpha = 0.3f;
+  int depth_scale_min_pixels = 200;  // fewer confident floor samples: keep the previous scale
+  // Confident floor pixels lie at least this far below the horizon: near it the floor's exact
+  // depth grows without bound and a small tilt error changes it by any factor.
+  float scale_horizon_margin_rad = 0.087266f;  // 5 degrees
+
+  // --- The robot's own body ---
+  // An 8-bit image at the map size, non-zero = body; copied at create(), so the bytes need only
+  // live until then. Empty (data == nullptr): no mask image.
+  vision::GrayView self_mask{};
+  // Pixels whose ray points more than this below the horizon are body; pi/2: off.
+  float self_mask_depression_rad = 1.5707964f;
+
+  // --- Mount self-check ---
+  float mount_check_angle_rad = 0.05235988f;  // 3 degrees, on the implied roll and on pitch
+  // On the implied camera height; 0 (default) checks roll and pitch only, because the depth
+  // scale is fitted to the configured height (set it only for a model whose depth is metric).
+  float mount_check_height_m = 0.0f;
+  int mount_check_frames = 10;  // consecutive disagreeing frames before mount_suspect
 
   std::uint8_t floor_label = 9;    // FREDSNET_SPEC.md class order
   std::uint8_t ceiling_label = 4;  // ignored whatever its height

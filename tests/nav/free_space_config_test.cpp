@@ -83,6 +83,51 @@ TEST(FreeSpaceConfig, RefusesBadInputNamingTheKey) {
   expect_error("max_range =\n", "'max_range'");
 }
 
+TEST(FreeSpaceConfig, ReadsTheBoundaryScaleMaskAndMountKeys) {
+  const char* text =
+      "boundary_gap = 3\n"
+      "boundary_bridge = 20\n"
+      "boundary_percentile = 20\n"
+      "disagreement_ratio = 2\n"
+      "depth_scale_min = 0.5\n"
+      "depth_scale_max = 2\n"
+      "depth_scale_alpha = 0.1\n"
+      "depth_scale_min_pixels = 50\n"
+      "scale_horizon_margin_deg = 10\n"
+      "self_mask_depression_deg = 60\n"
+      "mount_check_angle_deg = 5\n"
+      "mount_check_height = 0.15\n"
+      "mount_check_frames = 30\n"
+      "on_disagreement = nearer\n";
+  auto o = nav::parse_free_space_config(text, "n.conf");
+  ASSERT_TRUE(o.is_ok()) << o.status().to_string();
+  const double rad = std::numbers::pi / 180;
+  EXPECT_EQ(o->boundary_gap_px, 3);
+  EXPECT_EQ(o->boundary_bridge_px, 20);
+  EXPECT_FLOAT_EQ(o->boundary_percentile, 20.0f);
+  EXPECT_FLOAT_EQ(o->disagreement_ratio, 2.0f);
+  EXPECT_FLOAT_EQ(o->depth_scale_min, 0.5f);
+  EXPECT_FLOAT_EQ(o->depth_scale_max, 2.0f);
+  EXPECT_FLOAT_EQ(o->depth_scale_alpha, 0.1f);
+  EXPECT_EQ(o->depth_scale_min_pixels, 50);
+  EXPECT_NEAR(o->scale_horizon_margin_rad, 10 * rad, 1e-6);
+  EXPECT_NEAR(o->self_mask_depression_rad, 60 * rad, 1e-6);
+  EXPECT_NEAR(o->mount_check_angle_rad, 5 * rad, 1e-6);
+  EXPECT_FLOAT_EQ(o->mount_check_height_m, 0.15f);
+  EXPECT_EQ(o->mount_check_frames, 30);
+  EXPECT_TRUE(o->disagree_nearer);
+  EXPECT_FALSE(nav::FreeSpaceOptions{}.disagree_nearer);
+  expect_error("on_disagreement = free\n", "'on_disagreement' needs 'unknown' or 'nearer'");
+
+  expect_error("boundary_bridge = 1\n", "boundary_bridge in boundary_gap..256");
+  expect_error("disagreement_ratio = 1\n", "disagreement_ratio must be in (1, 10]");
+  expect_error("depth_scale_min = 1.5\n", "depth_scale_min must be in (0, 1]");
+  expect_error("depth_scale_alpha = 0\n", "depth_scale_alpha");
+  expect_error("self_mask_depression_deg = 95\n", "self_mask_depression");
+  expect_error("mount_check_frames = 0\n", "'mount_check_frames'");
+  expect_error("mount_check_height = -1\n", "mount_check_height must be >= 0");
+}
+
 TEST(FreeSpaceConfig, MissingFileIsNotFound) {
   auto o = nav::read_free_space_config("/nonexistent/panonav.conf");
   ASSERT_FALSE(o.is_ok());

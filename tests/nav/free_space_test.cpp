@@ -421,13 +421,16 @@ TEST(FreeSpace, DepthErrorFractionKeepsAScaledFloorFree) {
   Maps far = exact;  // every depth 20 % too long: the floor appears 10 cm below z = 0
   for (float& d : far.depth) d *= 1.2f;
 
+  // The allowance alone, without the floor's scale fit (which would undo the 20 %).
   nav::FreeSpaceOptions strict;
+  strict.depth_scale_min = strict.depth_scale_max = 1.0f;
   strict.depth_error_fraction = 0.0f;
   nav::FreeSpace fs_strict = make(strict);
   const SectorScan reference = run(fs_strict, exact);
   const SectorScan broken = run(fs_strict, far);
 
   nav::FreeSpaceOptions tolerant;
+  tolerant.depth_scale_min = tolerant.depth_scale_max = 1.0f;
   tolerant.depth_error_fraction = 0.25f;  // 5 cm + 0.25 * 1.2 * 0.5 m = 20 cm at the nadir
   nav::FreeSpace fs_tolerant = make(tolerant);
   const SectorScan exact_tolerant = run(fs_tolerant, exact);
@@ -442,19 +445,33 @@ TEST(FreeSpace, DepthErrorFractionKeepsAScaledFloorFree) {
     EXPECT_EQ(exact_tolerant.sectors[s].state, SectorState::kObstacle);
     EXPECT_NEAR(exact_tolerant.sectors[s].range_m, reference.sectors[s].range_m,
                 1e-5f * reference.sectors[s].range_m);
+    // Scaled depth puts the walls 20 % farther, but never beyond the pixel above where the
+    // floor boundary ends (before the boundary, these were reported 1.2 times too far).
     EXPECT_EQ(far_tolerant.sectors[s].state, SectorState::kObstacle);
-    EXPECT_NEAR(far_tolerant.sectors[s].range_m, 1.2f * reference.sectors[s].range_m,
-                1e-3f * reference.sectors[s].range_m)
+    EXPECT_GE(far_tolerant.sectors[s].range_m, reference.sectors[s].range_m) << "sector " << s;
+    EXPECT_LE(far_tolerant.sectors[s].range_m, 1.2f * reference.sectors[s].range_m + 1e-3f)
         << "sector " << s;
+    EXPECT_EQ(fs_tolerant.diagnostics().source[s], nav::SectorSource::kBoth);
   }
   EXPECT_EQ(near_phantoms, 72);
 }
 
 TEST(FreeSpace, ComputeAllocatesNothing) {
-  const Maps m = render(asymmetric_room(), Pose{}, kW, kH);
+  Room room = asymmetric_room();
+  Box body{{-0.2, -0.2, 0.0}, {0.2, 0.2, 0.25}, testing::kChair};
+  body.body = true;
+  room.boxes.push_back(body);
+  Maps m = render(room, Pose{}, kW, kH).scaled(1.3f);
+  // Mislabelled floor rows, so the flat bridging walk runs too.
+  for (int u = 0; u < kW; ++u) {
+    for (int v = kH - 60; v < kH - 55; ++v) m.labels[static_cast<std::size_t>(v) * kW + u] = 12;
+  }
   nav::FreeSpaceOptions o;
   o.offset_x_m = 0.1f;      // the slower per-point path
   o.temporal_alpha = 0.5f;  // and the history copy
+  o.self_mask = m.body_view();
+  o.self_mask_depression_rad = 1.4f;
+  o.mount_check_height_m = 0.1f;
   nav::FreeSpace fs = make(o);
   SectorScan scan;
   ASSERT_TRUE(fs.compute(m.depth_view(), m.label_view(), scan).is_ok());
@@ -463,6 +480,8 @@ TEST(FreeSpace, ComputeAllocatesNothing) {
     ASSERT_TRUE(fs.compute(m.depth_view(), m.label_view(), scan).is_ok());
   }
   EXPECT_EQ(testing::allocation_count(), before);
+  EXPECT_GT(fs.diagnostics().scale_pixels, 0);
+  EXPECT_TRUE(fs.diagnostics().mount.fitted);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ inline constexpr std::uint8_t kFloor = 9, kCeiling = 4, kWall = 12, kChair = 5;
 struct Box {
   double lo[3], hi[3];
   std::uint8_t label = kChair;
+  bool body = false;  // part of the robot: its pixels are marked in Maps::body
 };
 
 struct Room {
@@ -37,6 +38,16 @@ struct Maps {
   int width = 0, height = 0;
   std::vector<float> depth;
   std::vector<std::uint8_t> labels;
+  std::vector<std::uint8_t> body;  // 255 where a body box is the nearest hit: the exact self mask
+  vision::GrayView body_view() const {
+    return {body.data(), width, height, static_cast<std::size_t>(width)};
+  }
+  // Every depth times f: a model whose scale is off by f.
+  Maps scaled(float f) const {
+    Maps m = *this;
+    for (float& d : m.depth) d *= f;
+    return m;
+  }
   vision::DepthView depth_view() const {
     return {depth.data(), width, height, static_cast<std::size_t>(width)};
   }
@@ -89,6 +100,7 @@ inline Maps render(const Room& room, const Pose& pose, int w, int h) {
   m.height = h;
   m.depth.resize(static_cast<std::size_t>(w) * h);
   m.labels.resize(m.depth.size());
+  m.body.assign(m.depth.size(), 0);
   const double inf = std::numeric_limits<double>::infinity();
   const double o[3] = {pose.x, pose.y, pose.z};
   for (int v = 0; v < h; ++v) {
@@ -98,10 +110,12 @@ inline Maps render(const Room& room, const Pose& pose, int w, int h) {
       rotate(pose, d);
       double best = inf;
       std::uint8_t label = 0;
-      auto consider = [&](double t, std::uint8_t l) {
+      bool body = false;
+      auto consider = [&](double t, std::uint8_t l, bool b = false) {
         if (t > 0 && t < best) {
           best = t;
           label = l;
+          body = b;
         }
       };
       if (d[2] < 0) consider(-o[2] / d[2], kFloor);
@@ -112,10 +126,11 @@ inline Maps render(const Room& room, const Pose& pose, int w, int h) {
         if (d[1] > 0) consider((room.left - o[1]) / d[1], kWall);
         if (d[1] < 0) consider((-room.right - o[1]) / d[1], kWall);
       }
-      for (const Box& b : room.boxes) consider(hit_box(b, o, d), b.label);
+      for (const Box& b : room.boxes) consider(hit_box(b, o, d), b.label, b.body);
       const std::size_t p = static_cast<std::size_t>(v) * w + u;
       m.depth[p] = best == inf ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(best);
       m.labels[p] = label;
+      m.body[p] = body ? 255 : 0;
     }
   }
   return m;

@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: Apache-2.0
+// The per-sector decision from the two independent kinds of evidence (docs/SECTORS.md,
+// "Fusion"): where the floor ends along the sector (labels and mount geometry) and the nearest
+// obstacle in the scaled depth. A pure function, so the rule table is tested on its own.
+#pragma once
+
+#include <cstdint>
+
+#include "panonav/sectors.hpp"
+
+namespace panonav::nav {
+
+// Which evidence decided a sector (FreeSpaceDiagnostics::source).
+enum class SectorSource : std::uint8_t {
+  kNoEvidence = 0,  // too few valid depth pixels, or neither kind says anything: unknown
+  kBoundary = 1,    // the floor boundary alone (free, or an obstacle depth does not see)
+  kDepth = 2,       // the scaled depth alone (no boundary, or it contradicts a free boundary)
+  kBoth = 3,        // boundary and depth agree on an obstacle
+  kDisagree = 4,    // boundary and depth obstacle ranges too far apart: unknown
+};
+
+// "none", "boundary", "depth", "both", "disagree".
+const char* sector_source_name(SectorSource source);
+
+struct BoundaryEvidence {
+  int columns = 0;      // image columns whose boundary falls in the sector; 0: none
+  float last_m = 0.0f;  // the percentile column: range of its highest floor pixel
+  float next_m = 0.0f;  // and of the pixel just above (where its obstacle is at the latest)
+  bool open = false;    // that column's floor reaches the horizon
+};
+
+struct DepthEvidence {
+  int valid_pixels = 0;
+  int obstacle_pixels = 0;
+  float obstacle_m = 0.0f;  // the percentile obstacle range, when enough obstacle pixels
+  // The min_obstacle_pixels-th nearest obstacle point: where the nearest thing depth sees
+  // stands, with speckle below the count ignored (a chair leg among a wall's many points).
+  float nearest_m = 0.0f;
+  int floor_pixels = 0;  // floor-labelled points the scaled depth puts on the floor plane
+};
+
+struct FusionRules {
+  float max_range_m = 10.0f;
+  float disagreement_ratio = 1.5f;
+  bool disagree_nearer = false;  // on disagreement report the nearer range, not unknown
+  int min_valid_pixels = 20;
+  int min_obstacle_pixels = 3;
+  int min_floor_pixels = 3;
+};
+
+struct FusedSector {
+  Sector sector;
+  SectorSource source = SectorSource::kNoEvidence;
+};
+
+FusedSector fuse_sector(const BoundaryEvidence& boundary, const DepthEvidence& depth,
+                        const FusionRules& rules);
+
+}  // namespace panonav::nav
