@@ -43,6 +43,21 @@ sectors:
   floor_label: 9
   ceiling_label: 4
   # footprint: [[0.3, 0.25], [-0.3, 0.25], [-0.3, -0.25], [0.3, -0.25]]   # ranges become clearance
+  depth_error_fraction: 0.2   # the learned depth's relative error
+  boundary_gap: 2             # floor boundary (docs/SECTORS.md)
+  boundary_bridge: 12
+  boundary_percentile: 10.0
+  disagreement_ratio: 1.5
+  on_disagreement: unknown    # or nearer
+  depth_scale_min: 0.25       # depth scale fitted to the floor
+  depth_scale_max: 4.0
+  depth_scale_alpha: 0.3
+  depth_scale_min_pixels: 200
+  scale_horizon_margin_deg: 5.0
+  self_mask_depression_deg: 90.0   # 90: no body mask by angle
+  mount_check_angle_deg: 3.0  # mount self-check
+  mount_check_height_m: 0.0   # 0: off (metric-depth models only)
+  mount_check_frames: 10
 
 can:
   backend: socketcan         # socketcan | log (candump -L file at log_path)

@@ -35,7 +35,7 @@ if(TARGET panonav_libcamera)
 endif()
 
 add_executable(panonav_cli main.cpp cli_args.cpp cli_help.cpp command_specs.cpp json_text.cpp
-               cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp cmd_eval.cpp cmd_record.cpp
+               cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp sectors_report.cpp cmd_eval.cpp cmd_record.cpp
                cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp cmd_inspect.cpp cmd_version.cpp
                network_input.cpp
                fma_peak.cpp int8_peak.cpp)

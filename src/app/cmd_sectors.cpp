@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // `panonav sectors DEPTH.npy LABELS.png [--config FILE] [--json] [--plot FILE.png]`: the
 // free-space scan of one depth map (H x W float32 metres) and its label image (grey PNG of class
-// ids, same size), as a table or as JSON {"sectors": [{"angle_deg", "range_m", "state"}, ...]}
-// where an unknown sector's range_m is null; --plot also draws it seen from above.
+// ids, same size), as a table or as JSON {"sectors": [{"angle_deg", "range_m", "state", ...}, ...],
+// "diagnostics": {...}} (sectors_report.hpp) where an unknown sector's range_m is null; --plot
+// also draws it seen from above.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/sectors_report.hpp"
 #include "base/file_io.hpp"
 #include "nav/free_space.hpp"
 #include "nav/free_space_config.hpp"
@@ -19,8 +21,6 @@
 
 namespace panonav::app {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 struct Inputs {
   int width = 0, height = 0;
@@ -66,31 +66,6 @@ Result<Inputs> load(const std::string& depth_path, const std::string& labels_pat
   return in;
 }
 
-void print_json(const SectorScan& scan) {
-  std::printf("{\"sectors\": [");
-  for (int i = 0; i < scan.count; ++i) {
-    const Sector& s = scan.sectors[static_cast<std::size_t>(i)];
-    std::printf("%s\n  {\"angle_deg\": %.4f, \"range_m\": ", i == 0 ? "" : ",",
-                scan.centre_angle_rad(i) * kRadToDeg);
-    if (s.state == SectorState::kUnknown) {
-      std::printf("null");
-    } else {
-      std::printf("%.4f", s.range_m);
-    }
-    std::printf(", \"state\": \"%s\"}", sector_state_name(s.state));
-  }
-  std::printf("\n]}\n");
-}
-
-void print_table(const SectorScan& scan) {
-  std::printf("%-9s %-9s %s\n", "angle_deg", "range_m", "state");
-  for (int i = 0; i < scan.count; ++i) {
-    const Sector& s = scan.sectors[static_cast<std::size_t>(i)];
-    std::printf("%9.2f %9.3f %s\n", scan.centre_angle_rad(i) * kRadToDeg, s.range_m,
-                sector_state_name(s.state));
-  }
-}
-
 }  // namespace
 
 int cmd_sectors(const Args& args) {
@@ -127,9 +102,9 @@ int cmd_sectors(const Args& args) {
     if (!written.is_ok()) return fail(written);
   }
   if (args.flag("json")) {
-    print_json(scan);
+    print_sectors_json(scan, fs->diagnostics());
   } else {
-    print_table(scan);
+    print_sectors_table(scan, fs->diagnostics());
   }
   return 0;
 }

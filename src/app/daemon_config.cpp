@@ -8,22 +8,21 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
-#include <numbers>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "app/daemon_config.hpp"
 #include "app/daemon_config_numbers.hpp"
 #include "base/file_io.hpp"
 #include "nav/footprint.hpp"
+#include "nav/free_space_keys.hpp"
 #include "panonav/sectors.hpp"
 #include "panonav_can.h"
 
 namespace panonav::app {
 namespace {
-
-constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0f;
 
 // " (why)" after a refusal's message, when there is a reason to give.
 std::string because(const char* why) {
@@ -44,6 +43,9 @@ class Section {
 
   // Refuses keys outside `allowed` and repeated keys; must run before the getters.
   Status check_keys(std::initializer_list<const char*> allowed) const {
+    return check_keys(std::vector<const char*>(allowed));
+  }
+  Status check_keys(const std::vector<const char*>& allowed) const {
     if (!node_.IsMap()) return error("", "expected a mapping of keys, got " + shown(node_));
     std::set<std::string> seen;
     for (const auto& kv : node_) {
@@ -205,16 +207,13 @@ Status parse_model(const Section& s, ModelConfig& m) {
   return Status::ok();
 }
 
+// The keys of nav::free_space_keys() that live in YAML section `section`, read with this file's
+// syntax but the table's names, limits and units, so the `--config` key file and the daemon
+// agree on every option (issue 17).
+Status parse_free_space_keys(const Section& s, const char* section, nav::FreeSpaceOptions& o);
+
 Status parse_mount(const Section& s, nav::FreeSpaceOptions& o) {
-  PANONAV_RETURN_IF_ERROR(
-      s.check_keys({"height_m", "roll_deg", "pitch_deg", "yaw_deg", "offset_x_m", "offset_y_m"}));
-  PANONAV_RETURN_IF_ERROR(s.number("height_m", 0.0, 10.0, true, &o.mount_height_m));
-  PANONAV_RETURN_IF_ERROR(s.number("roll_deg", -180.0, 180.0, false, &o.roll_rad, kDegToRad));
-  PANONAV_RETURN_IF_ERROR(s.number("pitch_deg", -90.0, 90.0, false, &o.pitch_rad, kDegToRad));
-  PANONAV_RETURN_IF_ERROR(s.number("yaw_deg", -180.0, 180.0, false, &o.yaw_rad, kDegToRad));
-  PANONAV_RETURN_IF_ERROR(s.number("offset_x_m", -10.0, 10.0, false, &o.offset_x_m));
-  PANONAV_RETURN_IF_ERROR(s.number("offset_y_m", -10.0, 10.0, false, &o.offset_y_m));
-  return Status::ok();
+  return parse_free_space_keys(s, "mount", o);
 }
 
 Status parse_footprint(const Section& s, nav::Footprint& fp) {
@@ -246,30 +245,56 @@ Status parse_footprint(const Section& s, nav::Footprint& fp) {
   return Status::ok();
 }
 
+Status parse_free_space_keys(const Section& s, const char* section, nav::FreeSpaceOptions& o) {
+  std::vector<const char*> allowed;
+  for (const nav::FreeSpaceKey& k : nav::free_space_keys()) {
+    if (std::string_view(k.yaml_section) == section) allowed.push_back(k.yaml_name);
+  }
+  PANONAV_RETURN_IF_ERROR(s.check_keys(allowed));
+  for (const nav::FreeSpaceKey& k : nav::free_space_keys()) {
+    if (std::string_view(k.yaml_section) != section || !s.has(k.yaml_name)) continue;
+    double v = 0.0;
+    switch (k.type) {
+      case nav::KeyType::kNumber:
+        PANONAV_RETURN_IF_ERROR(s.number(k.yaml_name, k.lo, k.hi, k.lo_open, &v));
+        break;
+      case nav::KeyType::kInteger:
+      case nav::KeyType::kLabel: {
+        long long i = 0;
+        PANONAV_RETURN_IF_ERROR(
+            s.integer(k.yaml_name, static_cast<long long>(k.lo), static_cast<long long>(k.hi), &i));
+        v = static_cast<double>(i);
+        break;
+      }
+      case nav::KeyType::kChoice: {
+        int index = 0;
+        PANONAV_RETURN_IF_ERROR(s.choice(k.yaml_name, {"unknown", "nearer"}, &index));
+        v = index;
+        break;
+      }
+      case nav::KeyType::kFootprint:
+        PANONAV_RETURN_IF_ERROR(parse_footprint(s, o.footprint));
+        continue;
+    }
+    // The same check the key file makes (the getters above already enforce it).
+    if (!nav::free_space_key_in_range(k, v)) {
+      return s.error(k.yaml_name, "expected " + nav::free_space_key_range(k));
+    }
+    nav::set_free_space_key(k, v, o);
+  }
+  return Status::ok();
+}
+
 Status parse_sectors(const Section& s, nav::FreeSpaceOptions& o) {
-  PANONAV_RETURN_IF_ERROR(s.check_keys(
-      {"count", "min_obstacle_height_m", "robot_height_m", "floor_tolerance_m", "max_range_m",
-       "percentile", "min_valid_pixels", "min_obstacle_pixels", "min_floor_pixels",
-       "temporal_alpha", "floor_label", "ceiling_label", "footprint"}));
-  PANONAV_RETURN_IF_ERROR(s.integer("count", 1, kMaxSectors, &o.sectors));
-  PANONAV_RETURN_IF_ERROR(
-      s.number("min_obstacle_height_m", 0.0, 10.0, false, &o.min_obstacle_height_m));
-  PANONAV_RETURN_IF_ERROR(s.number("robot_height_m", 0.0, 10.0, true, &o.robot_height_m));
-  PANONAV_RETURN_IF_ERROR(s.number("floor_tolerance_m", 0.0, 1.0, false, &o.floor_tolerance_m));
-  PANONAV_RETURN_IF_ERROR(s.number("max_range_m", 0.0, 163.0, true, &o.max_range_m));
-  PANONAV_RETURN_IF_ERROR(s.number("percentile", 0.0, 50.0, false, &o.percentile));
-  PANONAV_RETURN_IF_ERROR(s.integer("min_valid_pixels", 0, 1 << 24, &o.min_valid_pixels));
-  PANONAV_RETURN_IF_ERROR(s.integer("min_obstacle_pixels", 1, 1 << 24, &o.min_obstacle_pixels));
-  PANONAV_RETURN_IF_ERROR(s.integer("min_floor_pixels", 1, 1 << 24, &o.min_floor_pixels));
-  PANONAV_RETURN_IF_ERROR(s.number("temporal_alpha", 0.0, 1.0, true, &o.temporal_alpha));
-  PANONAV_RETURN_IF_ERROR(s.integer("floor_label", 0, 255, &o.floor_label));
-  PANONAV_RETURN_IF_ERROR(s.integer("ceiling_label", 0, 255, &o.ceiling_label));
-  PANONAV_RETURN_IF_ERROR(parse_footprint(s, o.footprint));
+  PANONAV_RETURN_IF_ERROR(parse_free_space_keys(s, "sectors", o));
   if (o.robot_height_m <= o.min_obstacle_height_m) {
     return s.error("robot_height_m", "must be greater than min_obstacle_height_m");
   }
   if (o.floor_label == o.ceiling_label) {
     return s.error("ceiling_label", "must differ from floor_label");
+  }
+  if (o.boundary_bridge_px < o.boundary_gap_px) {
+    return s.error("boundary_bridge", "must be at least boundary_gap");
   }
   return Status::ok();
 }

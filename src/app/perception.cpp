@@ -24,4 +24,16 @@ Status Perception::run(const float* input, SectorScan& out) {
                              {outputs_.labels, outputs_.width, outputs_.height, w}, out);
 }
 
+PerceptionReport Perception::report() const {
+  const nav::FreeSpaceDiagnostics& d = free_space_.diagnostics();
+  PerceptionReport r;
+  r.depth_scale = d.depth_scale;
+  r.mount_suspect = d.mount.mount_suspect;
+  r.mount_roll_rad = d.mount.roll_rad;
+  r.mount_pitch_rad = d.mount.pitch_rad;
+  r.configured_roll_rad = free_space_.options().roll_rad;
+  r.configured_pitch_rad = free_space_.options().pitch_rad;
+  return r;
+}
+
 }  // namespace panonav::app

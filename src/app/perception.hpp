@@ -28,6 +28,7 @@ class Perception final : public SceneInference {
   int input_width() const override { return engine_->config().input_w; }
   int input_height() const override { return engine_->config().input_h; }
   int sectors() const override { return free_space_.options().sectors; }
+  PerceptionReport report() const override;
 
  private:
   Perception(Engine& engine, nav::FreeSpace free_space)

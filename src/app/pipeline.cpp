@@ -2,6 +2,7 @@
 #include "app/pipeline.hpp"
 
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -248,6 +249,7 @@ void Pipeline::inference_loop() {
         set_fault(PANONAV_CAN_HEALTH_INFERENCE, !s.is_ok());
         if (s.is_ok()) {
           frames_inferred_.add();
+          note_report(model_.report());
         } else {
           inference_errors_.add();
         }
@@ -260,6 +262,34 @@ void Pipeline::inference_loop() {
   }
   // Done only when the CAN thread has what we produced: it takes before it looks at stop.
   if (camera_ended_.load()) inference_done_.store(true, std::memory_order_release);
+}
+
+void Pipeline::note_report(const PerceptionReport& r) {
+  depth_scale_.store(r.depth_scale, std::memory_order_relaxed);
+  // The degraded-model bit (docs/PROTOCOL.md): the scans still go out, but the perception they
+  // come from no longer matches the configured mount. It clears when the mount agrees again.
+  set_fault(PANONAV_CAN_HEALTH_DEGRADED_MODEL, r.mount_suspect);
+  if (r.mount_suspect && !mount_suspect_) {
+    mount_roll_.store(r.mount_roll_rad, std::memory_order_relaxed);
+    mount_pitch_.store(r.mount_pitch_rad, std::memory_order_relaxed);
+    configured_roll_.store(r.configured_roll_rad, std::memory_order_relaxed);
+    configured_pitch_.store(r.configured_pitch_rad, std::memory_order_relaxed);
+    mount_log_pending_.store(true, std::memory_order_release);
+  }
+  mount_suspect_ = r.mount_suspect;
+}
+
+void Pipeline::log_mount_check(char* line) {
+  if (!mount_log_pending_.exchange(false, std::memory_order_acquire)) return;
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  std::snprintf(line, kLineBytes,
+                "mount check: camera looks %.1f deg rolled / %.1f deg pitched, configured %.1f / "
+                "%.1f deg: knocked, or the mount section is wrong (health: degraded model)",
+                mount_roll_.load(std::memory_order_relaxed) * kDeg,
+                mount_pitch_.load(std::memory_order_relaxed) * kDeg,
+                configured_roll_.load(std::memory_order_relaxed) * kDeg,
+                configured_pitch_.load(std::memory_order_relaxed) * kDeg);
+  options_.log(line);
 }
 
 // --- CAN ----------------------------------------------------------------------------------
@@ -369,6 +399,7 @@ void Pipeline::timer_loop() {
     status_due_.store(true);
     scan_slot_.wake();
     next += period;
+    log_mount_check(line);
     if (options_.stats_period_s > 0 && Clock::now() >= stats_at) {
       const PipelineStats now = stats();
       latency_.snapshot(snap_now.get());
@@ -383,6 +414,7 @@ void Pipeline::timer_loop() {
     }
     timer_cv_.wait_until(lock, next, [this] { return stop_timer_; });
   }
+  log_mount_check(line);  // a suspect mount seen in the last frames before the stop
 }
 
 PipelineStats Pipeline::stats() const {
@@ -401,6 +433,7 @@ PipelineStats Pipeline::stats() const {
   s.status_sent = status_sent_.get();
   s.can_errors = can_errors_.get();
   s.faults = health();
+  s.depth_scale = depth_scale_.load(std::memory_order_relaxed);
   return s;
 }
 
@@ -414,6 +447,7 @@ void Pipeline::describe(const PipelineStats& now, const PipelineStats& before, d
   } names[] = {{PANONAV_CAN_HEALTH_CAMERA, "camera"},
                {PANONAV_CAN_HEALTH_INFERENCE, "inference"},
                {PANONAV_CAN_HEALTH_LATENCY, "latency"},
+               {PANONAV_CAN_HEALTH_DEGRADED_MODEL, "degraded"},
                {PANONAV_CAN_HEALTH_BUS, "bus"}};
   std::size_t used = 0;
   for (const auto& n : names) {
@@ -422,12 +456,16 @@ void Pipeline::describe(const PipelineStats& now, const PipelineStats& before, d
         std::snprintf(faults + used, sizeof faults - used, "%s%s", used == 0 ? "" : ",", n.name);
     if (k > 0) used += static_cast<std::size_t>(k);
   }
+  char scale[32] = "none";
+  if (std::isfinite(now.depth_scale)) {
+    std::snprintf(scale, sizeof scale, "%.3f", static_cast<double>(now.depth_scale));
+  }
   std::snprintf(out, kLineBytes,
                 "stats %.1f s: %.1f fps in, %.1f fps inferred, dropped %" PRIu64
                 " camera + %" PRIu64
                 " hand-over, latency p50 %.1f p99 %.1f max %.1f ms, faults %s (timeouts %" PRIu64
                 ", camera errors %" PRIu64 ", bad frames %" PRIu64 ", inference errors %" PRIu64
-                ", CAN errors %" PRIu64 ", fail-safe scans %" PRIu64 ")",
+                ", CAN errors %" PRIu64 ", fail-safe scans %" PRIu64 "), depth scale %s",
                 seconds, static_cast<double>(now.frames_captured - before.frames_captured) / secs,
                 static_cast<double>(now.frames_inferred - before.frames_inferred) / secs,
                 now.camera_dropped - before.camera_dropped, now.overwritten - before.overwritten,
@@ -435,7 +473,7 @@ void Pipeline::describe(const PipelineStats& now, const PipelineStats& before, d
                 used == 0 ? "none" : faults, now.camera_timeouts - before.camera_timeouts,
                 now.camera_errors - before.camera_errors, now.bad_frames - before.bad_frames,
                 now.inference_errors - before.inference_errors, now.can_errors - before.can_errors,
-                now.failsafe_scans - before.failsafe_scans);
+                now.failsafe_scans - before.failsafe_scans, scale);
 }
 
 }  // namespace panonav::app

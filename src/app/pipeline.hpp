@@ -25,6 +25,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -77,8 +78,9 @@ struct PipelineStats {
   std::uint64_t scans_overwritten = 0;
   std::uint64_t failsafe_scans = 0;
   std::uint64_t status_sent = 0;
-  std::uint64_t can_errors = 0;  // sends that failed
-  std::uint8_t faults = 0;       // PANONAV_CAN_HEALTH_* now
+  std::uint64_t can_errors = 0;                                 // sends that failed
+  std::uint8_t faults = 0;                                      // PANONAV_CAN_HEALTH_* now
+  float depth_scale = std::numeric_limits<float>::quiet_NaN();  // the last frame's; NaN: none
 };
 
 class Pipeline {
@@ -179,6 +181,17 @@ class Pipeline {
   std::int64_t failing_since_ns_ = 0;  // 0: the last send worked
   std::atomic<std::int64_t> last_scan_at_ns_{0};
   std::atomic<std::uint32_t> last_latency_ms_{0};
+
+  // The inference thread's PerceptionReport, for the timer thread: the stats line's depth
+  // scale, and the mount check's one log line per episode (logged by the timer thread, which
+  // does all the pipeline's routine logging).
+  void note_report(const PerceptionReport& r);
+  void log_mount_check(char* line);
+  bool mount_suspect_ = false;  // inference thread's
+  std::atomic<float> depth_scale_{std::numeric_limits<float>::quiet_NaN()};
+  std::atomic<float> mount_roll_{0.0f}, mount_pitch_{0.0f};
+  std::atomic<float> configured_roll_{0.0f}, configured_pitch_{0.0f};
+  std::atomic<bool> mount_log_pending_{false};
   LatencyHistogram latency_;
 
   Counter frames_captured_, camera_dropped_, camera_timeouts_, camera_errors_, bad_frames_,

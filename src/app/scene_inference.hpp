@@ -4,10 +4,24 @@
 // inference faults.
 #pragma once
 
+#include <limits>
+
 #include "panonav/sectors.hpp"
 #include "panonav/status.hpp"
 
 namespace panonav::app {
+
+// What the free-space stage measured on the last successful run() (nav::FreeSpaceDiagnostics,
+// reduced to what the daemon reports), for the stats line and the mount check's log line and
+// health bit. Plain values, so reading it after each frame allocates nothing.
+struct PerceptionReport {
+  float depth_scale = std::numeric_limits<float>::quiet_NaN();  // NaN: nothing measures it
+  bool mount_suspect = false;
+  float mount_roll_rad = std::numeric_limits<float>::quiet_NaN();  // what the floor implies
+  float mount_pitch_rad = std::numeric_limits<float>::quiet_NaN();
+  float configured_roll_rad = 0.0f;  // what the configuration says
+  float configured_pitch_rad = 0.0f;
+};
 
 class SceneInference {
  public:
@@ -18,6 +32,9 @@ class SceneInference {
   virtual int input_width() const = 0;
   virtual int input_height() const = 0;
   virtual int sectors() const = 0;
+  // After a successful run(); the default (a stage without free-space diagnostics) reports
+  // nothing. Must not allocate.
+  virtual PerceptionReport report() const { return {}; }
 };
 
 }  // namespace panonav::app

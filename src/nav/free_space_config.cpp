@@ -4,16 +4,14 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 #include <set>
 #include <vector>
 
 #include "base/file_io.hpp"
+#include "nav/free_space_keys.hpp"
 
 namespace panonav::nav {
 namespace {
-
-constexpr float kDegToRad = static_cast<float>(std::numbers::pi / 180.0);
 
 std::string_view trim(std::string_view s) {
   const auto first = s.find_first_not_of(" \t\r");
@@ -29,81 +27,35 @@ bool parse_float(std::string_view s, float& out) {
   return ec == std::errc() && ptr == end && std::isfinite(out);
 }
 
-bool parse_int(std::string_view s, int lo, int hi, int& out) {
+// Numbers as double, as the YAML reader does, so both readers store the same float.
+bool parse_number(std::string_view s, double& out) {
   const char* end = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(s.data(), end, out);
-  return ec == std::errc() && ptr == end && out >= lo && out <= hi;
+  return ec == std::errc() && ptr == end && std::isfinite(out);
 }
 
-struct FloatKey {
-  const char* name;
-  float FreeSpaceOptions::*field;
-  float scale;
-};
-
-constexpr FloatKey kFloatKeys[] = {
-    {"mount_height", &FreeSpaceOptions::mount_height_m, 1.0f},
-    {"roll_deg", &FreeSpaceOptions::roll_rad, kDegToRad},
-    {"pitch_deg", &FreeSpaceOptions::pitch_rad, kDegToRad},
-    {"yaw_deg", &FreeSpaceOptions::yaw_rad, kDegToRad},
-    {"offset_x", &FreeSpaceOptions::offset_x_m, 1.0f},
-    {"offset_y", &FreeSpaceOptions::offset_y_m, 1.0f},
-    {"min_obstacle_height", &FreeSpaceOptions::min_obstacle_height_m, 1.0f},
-    {"robot_height", &FreeSpaceOptions::robot_height_m, 1.0f},
-    {"floor_tolerance", &FreeSpaceOptions::floor_tolerance_m, 1.0f},
-    {"depth_error_fraction", &FreeSpaceOptions::depth_error_fraction, 1.0f},
-    {"max_range", &FreeSpaceOptions::max_range_m, 1.0f},
-    {"percentile", &FreeSpaceOptions::percentile, 1.0f},
-    {"temporal_alpha", &FreeSpaceOptions::temporal_alpha, 1.0f},
-    {"boundary_percentile", &FreeSpaceOptions::boundary_percentile, 1.0f},
-    {"disagreement_ratio", &FreeSpaceOptions::disagreement_ratio, 1.0f},
-    {"depth_scale_min", &FreeSpaceOptions::depth_scale_min, 1.0f},
-    {"depth_scale_max", &FreeSpaceOptions::depth_scale_max, 1.0f},
-    {"depth_scale_alpha", &FreeSpaceOptions::depth_scale_alpha, 1.0f},
-    {"scale_horizon_margin_deg", &FreeSpaceOptions::scale_horizon_margin_rad, kDegToRad},
-    {"self_mask_depression_deg", &FreeSpaceOptions::self_mask_depression_rad, kDegToRad},
-    {"mount_check_angle_deg", &FreeSpaceOptions::mount_check_angle_rad, kDegToRad},
-    {"mount_check_height", &FreeSpaceOptions::mount_check_height_m, 1.0f},
-};
-
-struct IntKey {
-  const char* name;
-  int FreeSpaceOptions::*field;
-  int lo, hi;
-};
-
-constexpr IntKey kIntKeys[] = {
-    {"sectors", &FreeSpaceOptions::sectors, 1, 360},
-    {"min_valid_pixels", &FreeSpaceOptions::min_valid_pixels, 0, 1 << 27},
-    {"min_obstacle_pixels", &FreeSpaceOptions::min_obstacle_pixels, 1, 1 << 27},
-    {"min_floor_pixels", &FreeSpaceOptions::min_floor_pixels, 1, 1 << 27},
-    {"boundary_gap", &FreeSpaceOptions::boundary_gap_px, 0, 64},
-    {"boundary_bridge", &FreeSpaceOptions::boundary_bridge_px, 0, 256},
-    {"depth_scale_min_pixels", &FreeSpaceOptions::depth_scale_min_pixels, 3, 1 << 27},
-    {"mount_check_frames", &FreeSpaceOptions::mount_check_frames, 1, 100000},
-};
+bool parse_whole(std::string_view s, double& out) {
+  const char* end = s.data() + s.size();
+  long long v = 0;
+  auto [ptr, ec] = std::from_chars(s.data(), end, v);
+  out = static_cast<double>(v);
+  return ec == std::errc() && ptr == end;
+}
 
 Status apply(FreeSpaceOptions& o, std::string_view key, std::string_view value,
              const std::string& where) {
-  for (const FloatKey& k : kFloatKeys) {
-    if (key != k.name) continue;
-    float f = 0.0f;
-    if (!parse_float(value, f)) {
-      return invalid_argument(where + ": '" + std::string(key) + "' needs a finite number, got '" +
-                              std::string(value) + "'");
+  const FreeSpaceKey* k = find_free_space_key(key);
+  if (k == nullptr) return invalid_argument(where + ": unknown key '" + std::string(key) + "'");
+  if (k->type == KeyType::kNumber || k->type == KeyType::kInteger || k->type == KeyType::kLabel) {
+    const bool number = k->type == KeyType::kNumber;
+    double v = 0.0;
+    const bool parsed = number ? parse_number(value, v) : parse_whole(value, v);
+    if (!parsed || !free_space_key_in_range(*k, v)) {
+      return invalid_argument(where + ": '" + std::string(key) + "' needs " +
+                              (number ? "a number " : "an integer ") + free_space_key_range(*k) +
+                              ", got '" + std::string(value) + "'");
     }
-    o.*(k.field) = f * k.scale;
-    return Status::ok();
-  }
-  for (const IntKey& k : kIntKeys) {
-    if (key != k.name) continue;
-    int i = 0;
-    if (!parse_int(value, k.lo, k.hi, i)) {
-      return invalid_argument(where + ": '" + std::string(key) + "' needs an integer in " +
-                              std::to_string(k.lo) + ".." + std::to_string(k.hi) + ", got '" +
-                              std::string(value) + "'");
-    }
-    o.*(k.field) = i;
+    set_free_space_key(*k, v, o);
     return Status::ok();
   }
   if (key == "footprint") {
@@ -135,16 +87,7 @@ Status apply(FreeSpaceOptions& o, std::string_view key, std::string_view value,
     o.disagree_nearer = value == "nearer";
     return Status::ok();
   }
-  if (key == "floor_label" || key == "ceiling_label") {
-    int i = 0;
-    if (!parse_int(value, 0, 255, i)) {
-      return invalid_argument(where + ": '" + std::string(key) +
-                              "' needs a class index in 0..255, got '" + std::string(value) + "'");
-    }
-    (key == "floor_label" ? o.floor_label : o.ceiling_label) = static_cast<std::uint8_t>(i);
-    return Status::ok();
-  }
-  return invalid_argument(where + ": unknown key '" + std::string(key) + "'");
+  return invalid_argument(where + ": key '" + std::string(key) + "' has no reader");
 }
 
 }  // namespace

@@ -5,7 +5,9 @@ if(NOT TARGET panonav_daemon)
   return()
 endif()
 panonav_add_test(daemon_test config_test.cpp latency_histogram_test.cpp newest_slot_test.cpp
-                 pipeline_test.cpp pipeline_fault_test.cpp realtime_test.cpp LINK panonav_daemon)
+                 pipeline_test.cpp pipeline_fault_test.cpp realtime_test.cpp free_space_keys_test.cpp
+                 perception_report_test.cpp
+                 LINK panonav_daemon)
 target_link_libraries(daemon_test PRIVATE panonav_firmware_if)
 panonav_add_test(daemon_alloc_test pipeline_alloc_test.cpp
                  ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp LINK panonav_daemon)

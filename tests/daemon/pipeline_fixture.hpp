@@ -40,6 +40,7 @@ class FaultyInference : public panonav::app::SceneInference {
   int input_width() const override { return inner_.input_width(); }
   int input_height() const override { return inner_.input_height(); }
   int sectors() const override { return inner_.sectors(); }
+  panonav::app::PerceptionReport report() const override { return inner_.report(); }
 
  private:
   panonav::app::SceneInference& inner_;

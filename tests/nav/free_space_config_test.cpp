@@ -70,16 +70,16 @@ void expect_error(const std::string& text, const std::string& needle) {
 
 TEST(FreeSpaceConfig, RefusesBadInputNamingTheKey) {
   expect_error("sector = 72\n", "bad.conf:1: unknown key 'sector'");
-  expect_error("\nmount_height = tall\n", "bad.conf:2: 'mount_height' needs a finite number");
+  expect_error("\nmount_height = tall\n", "bad.conf:2: 'mount_height' needs a number");
   expect_error("mount_height = 0.5m\n", "'mount_height'");
   expect_error("max_range = nan\n", "'max_range'");
-  expect_error("sectors = 1000\n", "'sectors' needs an integer in 1..360");
+  expect_error("sectors = 1000\n", "'sectors' needs an integer 1..360");
   expect_error("sectors = 7.5\n", "'sectors'");
   expect_error("sectors = 8\nsectors = 9\n", "bad.conf:2: key 'sectors' given twice");
   expect_error("percentile 5\n", "expected 'key = value'");
-  expect_error("percentile = 70\n", "bad.conf: percentile must be in 0..50");
+  expect_error("percentile = 70\n", "bad.conf:1: 'percentile' needs a number 0..50");
   expect_error("floor_label = 256\n", "'floor_label'");
-  expect_error("temporal_alpha = 0\n", "temporal_alpha must be in (0, 1]");
+  expect_error("temporal_alpha = 0\n", "'temporal_alpha' needs a number above 0..1");
   expect_error("max_range =\n", "'max_range'");
 }
 
@@ -120,12 +120,12 @@ TEST(FreeSpaceConfig, ReadsTheBoundaryScaleMaskAndMountKeys) {
   expect_error("on_disagreement = free\n", "'on_disagreement' needs 'unknown' or 'nearer'");
 
   expect_error("boundary_bridge = 1\n", "boundary_bridge in boundary_gap..256");
-  expect_error("disagreement_ratio = 1\n", "disagreement_ratio must be in (1, 10]");
-  expect_error("depth_scale_min = 1.5\n", "depth_scale_min must be in (0, 1]");
+  expect_error("disagreement_ratio = 1\n", "'disagreement_ratio' needs a number above 1..10");
+  expect_error("depth_scale_min = 1.5\n", "'depth_scale_min' needs a number above 0..1");
   expect_error("depth_scale_alpha = 0\n", "depth_scale_alpha");
   expect_error("self_mask_depression_deg = 95\n", "self_mask_depression");
   expect_error("mount_check_frames = 0\n", "'mount_check_frames'");
-  expect_error("mount_check_height = -1\n", "mount_check_height must be >= 0");
+  expect_error("mount_check_height = -1\n", "'mount_check_height' needs a number 0..10");
 }
 
 TEST(FreeSpaceConfig, MissingFileIsNotFound) {

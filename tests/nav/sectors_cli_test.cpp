@@ -13,6 +13,7 @@
 #include <string>
 
 #include "common/run_command.hpp"
+#include "model/json.hpp"
 #include "nav/room_scene.hpp"
 #include "replay/image_file.hpp"
 #include "replay/npy_file.hpp"
@@ -137,6 +138,78 @@ TEST_F(SectorsCli, BadInputIsNamed) {
   r = run("sectors " + depth());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("usage:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace panonav
+
+namespace panonav {
+namespace {
+
+// The room of SectorsCli with its depth `factor` times too long, as a learned depth can be.
+class SectorsCliScaled : public SectorsCli {
+ protected:
+  void scale_depth(float factor) {
+    testing::Room room;
+    room.front = 3.0;
+    room.back = 2.0;
+    room.left = 1.5;
+    room.right = 2.5;
+    testing::Maps m = testing::render(room, testing::Pose{}, 256, 128);
+    for (float& d : m.depth) d *= factor;
+    const std::size_t shape[2] = {128, 256};
+    ASSERT_TRUE(replay::write_npy_f32(depth(), shape, m.depth).is_ok());
+  }
+};
+
+TEST_F(SectorsCliScaled, JsonCarriesTheDiagnosticsAndTheFittedScale) {
+  scale_depth(1.3f);
+  const Outcome r = run("sectors " + depth() + " " + labels() + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto doc = json::parse(r.out);
+  ASSERT_TRUE(doc.is_ok()) << doc.status().to_string() << "\n" << r.out;
+  const json::Value* diag = doc->find("diagnostics");
+  ASSERT_NE(diag, nullptr);
+  const json::Value* scale = diag->find("depth_scale");
+  ASSERT_TRUE(scale != nullptr && scale->is_number()) << r.out;
+  EXPECT_NEAR(scale->as_double(), 1.0 / 1.3, 0.03);
+  const json::Value* raw = diag->find("depth_scale_raw");
+  ASSERT_TRUE(raw != nullptr && raw->is_number());
+  EXPECT_NEAR(raw->as_double(), 1.0 / 1.3, 0.03);
+  const json::Value* pixels = diag->find("scale_pixels");
+  ASSERT_TRUE(pixels != nullptr && pixels->is_number());
+  EXPECT_GT(pixels->as_double(), 0.0);
+  const json::Value* mount = diag->find("mount");
+  ASSERT_TRUE(mount != nullptr && mount->is_object());
+  for (const char* key : {"roll_deg", "pitch_deg", "height_m", "mount_suspect", "points"}) {
+    EXPECT_NE(mount->find(key), nullptr) << key;
+  }
+  ASSERT_NE(mount->find("mount_suspect"), nullptr);
+  EXPECT_TRUE(mount->find("mount_suspect")->is_bool());
+  EXPECT_FALSE(mount->find("mount_suspect")->as_bool());  // the mount is level, as configured
+  const json::Value* sectors = doc->find("sectors");
+  ASSERT_TRUE(sectors != nullptr && sectors->is_array());
+  ASSERT_EQ(sectors->items().size(), 72u);
+  for (const json::Value& s : sectors->items()) {
+    ASSERT_NE(s.find("source"), nullptr);
+    EXPECT_TRUE(s.find("source")->is_string());
+    EXPECT_NE(s.find("boundary_m"), nullptr);
+    EXPECT_NE(s.find("depth_obstacle_m"), nullptr);
+    EXPECT_NE(s.find("floor_open"), nullptr);
+  }
+  // Scaled back, sector 0 still faces the front wall at 3 m.
+  const json::Value* range = sectors->items()[0].find("range_m");
+  ASSERT_TRUE(range != nullptr && range->is_number());
+  EXPECT_NEAR(range->as_double(), 3.0, 0.15);
+}
+
+TEST_F(SectorsCliScaled, TableEndsWithTheScaleAndMountSummary) {
+  scale_depth(1.3f);
+  const Outcome r = run("sectors " + depth() + " " + labels());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto line = r.out.find("depth scale 0.7");
+  ASSERT_NE(line, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mount check: roll", line), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "app/sectors_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace panonav::app {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// JSON has no NaN or infinity: a missing value is null (the caller says what infinity means).
+void number(const char* key, double v, double factor = 1.0) {
+  if (std::isfinite(v)) {
+    std::printf("\"%s\": %.6g", key, v * factor);
+  } else {
+    std::printf("\"%s\": null", key);
+  }
+}
+
+void print_mount(const nav::MountHealth& m) {
+  std::printf("\"mount\": {\"fitted\": %s, \"points\": %d, ", m.fitted ? "true" : "false",
+              m.points);
+  number("roll_deg", m.roll_rad, kRadToDeg);
+  std::printf(", ");
+  number("pitch_deg", m.pitch_rad, kRadToDeg);
+  std::printf(", ");
+  number("height_m", m.height_m);
+  std::printf(", ");
+  number("plane_rms_m", m.plane_rms_m);
+  std::printf(", \"disagrees\": %s, \"suspect_frames\": %d, \"mount_suspect\": %s}",
+              m.disagrees ? "true" : "false", m.suspect_frames, m.mount_suspect ? "true" : "false");
+}
+
+}  // namespace
+
+void print_sectors_json(const SectorScan& scan, const nav::FreeSpaceDiagnostics& diag) {
+  std::printf("{\"sectors\": [");
+  for (int i = 0; i < scan.count; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const Sector& s = scan.sectors[u];
+    std::printf("%s\n  {\"angle_deg\": %.4f, \"range_m\": ", i == 0 ? "" : ",",
+                scan.centre_angle_rad(i) * kRadToDeg);
+    if (s.state == SectorState::kUnknown) {
+      std::printf("null");
+    } else {
+      std::printf("%.4f", s.range_m);
+    }
+    std::printf(", \"state\": \"%s\"", sector_state_name(s.state));
+    if (i < diag.sectors) {
+      const float boundary = diag.boundary_m[u];
+      std::printf(", \"source\": \"%s\", ", nav::sector_source_name(diag.source[u]));
+      number("boundary_m", boundary);
+      // +inf: the floor reaches the horizon, which null alone would not tell from no boundary.
+      std::printf(", \"floor_open\": %s, ", std::isinf(boundary) ? "true" : "false");
+      number("depth_obstacle_m", diag.depth_obstacle_m[u]);
+    }
+    std::printf("}");
+  }
+  std::printf("\n],\n\"diagnostics\": {");
+  number("depth_scale", diag.depth_scale);
+  std::printf(", ");
+  number("depth_scale_raw", diag.depth_scale_raw);
+  std::printf(", ");
+  number("scale_residual", diag.scale_residual);
+  std::printf(", \"scale_pixels\": %d, ", diag.scale_pixels);
+  print_mount(diag.mount);
+  std::printf("}}\n");
+}
+
+void print_sectors_table(const SectorScan& scan, const nav::FreeSpaceDiagnostics& diag) {
+  std::printf("%-9s %-9s %s\n", "angle_deg", "range_m", "state");
+  for (int i = 0; i < scan.count; ++i) {
+    const Sector& s = scan.sectors[static_cast<std::size_t>(i)];
+    std::printf("%9.2f %9.3f %s\n", scan.centre_angle_rad(i) * kRadToDeg, s.range_m,
+                sector_state_name(s.state));
+  }
+  const nav::MountHealth& m = diag.mount;
+  std::printf("depth scale %.3f (fit %.3f over %d floor samples); mount check: ", diag.depth_scale,
+              diag.depth_scale_raw, diag.scale_pixels);
+  if (m.fitted) {
+    std::printf("roll %.1f deg, pitch %.1f deg%s\n", m.roll_rad * kRadToDeg,
+                m.pitch_rad * kRadToDeg, m.disagrees ? ", off the configured mount" : ", ok");
+  } else {
+    std::printf("no floor fit\n");
+  }
+}
+
+}  // namespace panonav::app
