@@ -224,9 +224,16 @@ TEST(RunCli, ConfigThatIsNotAFileIsRefusedAtOnce) {
     std::string path;
     const char* what;
   } cases[] = {{dir, "is a folder"}, {"/dev/zero", "is a character device"}, {fifo, "is a FIFO"}};
+  // The address-space limit guards the machine should the refusal regress; AddressSanitizer
+  // reserves terabytes of shadow address space, so a sanitised build runs without it.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string limit;
+#else
+  const std::string limit = "ulimit -v 4000000; ";
+#endif
   for (const auto& c : cases) {
-    const auto r = panonav::testing::run_command("ulimit -v 4000000; timeout 20 " + kBin +
-                                                 " run --config " + c.path + " --check");
+    const auto r = panonav::testing::run_command(limit + "timeout 20 " + kBin + " run --config " +
+                                                 c.path + " --check");
     EXPECT_EQ(r.code, 1) << c.path << ": " << r.out;
     EXPECT_NE(r.out.find(c.path + ": " + c.what + ", expected a regular file"), std::string::npos)
         << r.out;
