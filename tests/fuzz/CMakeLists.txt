@@ -113,6 +113,7 @@ if(yaml-cpp_FOUND)
                  ${PROJECT_SOURCE_DIR}/src/app/daemon_config.cpp
                  ${PROJECT_SOURCE_DIR}/src/app/daemon_config_numbers.cpp
                  ${PROJECT_SOURCE_DIR}/src/nav/free_space_options.cpp
+                 ${PROJECT_SOURCE_DIR}/src/nav/free_space_keys.cpp
                  ${PROJECT_SOURCE_DIR}/src/nav/footprint.cpp)
   target_include_directories(fuzz_daemon_config PRIVATE ${PROJECT_SOURCE_DIR}/firmware_if)
   target_link_libraries(fuzz_daemon_config PRIVATE yaml-cpp)
