@@ -39,7 +39,7 @@ struct QuantisationConfig {
   }
 };
 
-// The widths that generalise the published network (FREDSNET_SPEC.md, "Generalising").
+// The widths that generalise the published network (docs/MODEL_FORMAT.md, "Metadata").
 // Feature widths f1..f4 follow from the backbone: stage_planes[i] * (4 for ResNet-50, else 1).
 struct FredsnetConfig {
   Backbone backbone = Backbone::kResNet50;
