@@ -12,6 +12,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/json_text.hpp"
 #include "app/network_input.hpp"
 #include "app/replay_frames.hpp"
 #include "base/file_io.hpp"
@@ -21,15 +22,6 @@
 
 namespace panonav::app {
 namespace {
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    out += ch;
-  }
-  return out + "\"";
-}
 
 // Enough digits for a double to round-trip.
 std::string number(double v) {
@@ -82,13 +74,13 @@ int cmd_calibrate(const Args& args) {
   if (!out) return fail(out.status());
   std::FILE* fp = out->stream();
   std::fprintf(fp, "{\"model\": %s, \"scenes\": %s, \"frames\": %zu,\n \"activations\": {",
-               quoted(model_path).c_str(), quoted(dir).c_str(), frames->size());
+               json_quote(model_path).c_str(), json_quote(dir).c_str(), frames->size());
   bool first = true;
   for (const ActivationRange& r : engine->activation_ranges()) {
     std::fprintf(fp,
                  "%s\n  %s: {\"min\": %s, \"max\": %s, \"mean_min\": %s, \"mean_max\": %s, "
                  "\"p999_lo\": %s, \"p999_hi\": %s, \"p9999_lo\": %s, \"p9999_hi\": %s}",
-                 first ? "" : ",", quoted(r.name).c_str(), number(r.min).c_str(),
+                 first ? "" : ",", json_quote(r.name).c_str(), number(r.min).c_str(),
                  number(r.max).c_str(), number(r.mean_min).c_str(), number(r.mean_max).c_str(),
                  number(r.p999_lo).c_str(), number(r.p999_hi).c_str(), number(r.p9999_lo).c_str(),
                  number(r.p9999_hi).c_str());
@@ -100,9 +92,10 @@ int cmd_calibrate(const Args& args) {
     std::fprintf(fp,
                  "%s\n  {\"store\": %s, \"bias\": %s, \"bn\": %s, \"bn_scale_only\": %s, "
                  "\"input\": %s, \"group\": %s, \"output\": %s, \"prelu\": %s}",
-                 first ? "" : ",", quoted(c.store).c_str(), quoted(c.bias).c_str(),
-                 quoted(c.bn).c_str(), c.bn_scale_only ? "true" : "false", quoted(c.input).c_str(),
-                 quoted(c.group).c_str(), quoted(c.output).c_str(), quoted(c.prelu).c_str());
+                 first ? "" : ",", json_quote(c.store).c_str(), json_quote(c.bias).c_str(),
+                 json_quote(c.bn).c_str(), c.bn_scale_only ? "true" : "false",
+                 json_quote(c.input).c_str(), json_quote(c.group).c_str(),
+                 json_quote(c.output).c_str(), json_quote(c.prelu).c_str());
     first = false;
   }
   std::fprintf(fp, "]}\n");

@@ -11,6 +11,7 @@
 
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
+#include "app/json_text.hpp"
 #include "eval/metrics.hpp"
 #include "eval/scene_folder.hpp"
 #include "eval/scene_images.hpp"
@@ -176,24 +177,6 @@ class Evaluator {
   std::vector<float> input_;
 };
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
 // Finite values with enough digits to compare across runs; NaN ("no data") as null.
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
@@ -207,8 +190,8 @@ void print_json(const Run& r, const std::string& model_path, const std::string& 
   const eval::MetricsResult& m = r.metrics;
   const auto frames = static_cast<double>(m.frames);
   std::printf("{\"model\": %s, \"scenes\": %s, \"precision\": %s, \"isa\": %s, \"threads\": %d, ",
-              json_string(model_path).c_str(), json_string(dir).c_str(),
-              json_string(cfg.precision).c_str(), json_string(engine.isa_name()).c_str(),
+              json_quote(model_path).c_str(), json_quote(dir).c_str(),
+              json_quote(cfg.precision).c_str(), json_quote(engine.isa_name()).c_str(),
               engine.threads());
   std::printf("\"frames\": %llu, \"ms_per_frame\": %s, \"depth_pixels\": %llu, ",
               static_cast<unsigned long long>(m.frames),
@@ -227,7 +210,7 @@ void print_json(const Run& r, const std::string& model_path, const std::string& 
     std::printf("\"%s\": {", pass == 0 ? "class_iou" : "class_acc");
     const std::vector<double>& v = pass == 0 ? r.class_iou : r.class_acc;
     for (std::size_t c = 1; c < v.size(); ++c) {
-      std::printf("%s%s: %s", c == 1 ? "" : ", ", json_string(cfg.class_names[c]).c_str(),
+      std::printf("%s%s: %s", c == 1 ? "" : ", ", json_quote(cfg.class_names[c]).c_str(),
                   json_number(v[c]).c_str());
     }
     std::printf("}, ");

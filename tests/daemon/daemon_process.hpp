@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "daemon/can_log_reader.hpp"
 #include "daemon/test_bus.hpp"
 #include "daemon/test_scenes.hpp"
 #include "replay/can_log_bus.hpp"
@@ -102,18 +103,7 @@ inline bool spawn_daemon(DaemonRun& r, int stderr_fd = -1,
 }
 
 inline std::vector<panonav::CanFrame> log_frames(const std::string& path, int* bad) {
-  std::ifstream in(path);
-  std::vector<panonav::CanFrame> frames;
-  *bad = 0;
-  for (std::string line; std::getline(in, line);) {
-    auto f = panonav::parse_candump_line(line);
-    if (f.is_ok()) {
-      frames.push_back(*f);
-    } else {
-      ++*bad;
-    }
-  }
-  return frames;
+  return read_candump_log(path, bad);
 }
 
 // Scan headers (base + 1) and heartbeats (base + 0) in the log so far.
