@@ -54,9 +54,10 @@ struct CameraStats {
   std::uint64_t errors = 0;    // failed calls: I/O errors, corrupt buffers, failed reopens
 };
 
-// next() reports "no frame within the timeout" with this code (as CanBus::receive does), so a
-// caller tells a quiet camera from a broken one without parsing messages.
-inline constexpr StatusCode kCameraTimeout = StatusCode::kNotFound;
+// next() reports "no frame within the timeout" with this code of its own, so a caller tells a
+// quiet camera from a broken one (or a frame file that vanished, NotFound) without parsing
+// messages.
+inline constexpr StatusCode kCameraTimeout = StatusCode::kDeadlineExceeded;
 // A replay that has delivered its last frame (and does not loop) says so with this code.
 inline constexpr StatusCode kCameraEndOfStream = StatusCode::kResourceExhausted;
 

@@ -12,14 +12,15 @@ namespace panonav {
 
 enum class StatusCode : std::uint8_t {
   kOk = 0,
-  kInvalidArgument,  // a caller-supplied value is out of range or malformed
-  kNotFound,         // a file, tensor or key does not exist
-  kDataLoss,         // a file is truncated or corrupt
-  kUnsupported,      // valid input that this build or CPU cannot handle
-  kResourceExhausted,  // an arena or buffer is too small
+  kInvalidArgument,     // a caller-supplied value is out of range or malformed
+  kNotFound,            // a file, tensor or key does not exist
+  kDataLoss,            // a file is truncated or corrupt
+  kUnsupported,         // valid input that this build or CPU cannot handle
+  kResourceExhausted,   // an arena or buffer is too small
   kFailedPrecondition,  // called in the wrong state
-  kIoError,          // the operating system refused a read or write
+  kIoError,             // the operating system refused a read or write
   kInternal,
+  kDeadlineExceeded,  // nothing arrived within the time allowed (a camera frame, say)
 };
 
 const char* status_code_name(StatusCode code);
@@ -42,24 +43,36 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-inline Status invalid_argument(std::string m) { return {StatusCode::kInvalidArgument, std::move(m)}; }
-inline Status not_found(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
-inline Status data_loss(std::string m) { return {StatusCode::kDataLoss, std::move(m)}; }
-inline Status unsupported(std::string m) { return {StatusCode::kUnsupported, std::move(m)}; }
+inline Status invalid_argument(std::string m) {
+  return {StatusCode::kInvalidArgument, std::move(m)};
+}
+inline Status not_found(std::string m) {
+  return {StatusCode::kNotFound, std::move(m)};
+}
+inline Status data_loss(std::string m) {
+  return {StatusCode::kDataLoss, std::move(m)};
+}
+inline Status unsupported(std::string m) {
+  return {StatusCode::kUnsupported, std::move(m)};
+}
 inline Status resource_exhausted(std::string m) {
   return {StatusCode::kResourceExhausted, std::move(m)};
 }
 inline Status failed_precondition(std::string m) {
   return {StatusCode::kFailedPrecondition, std::move(m)};
 }
-inline Status io_error(std::string m) { return {StatusCode::kIoError, std::move(m)}; }
-inline Status internal_error(std::string m) { return {StatusCode::kInternal, std::move(m)}; }
+inline Status io_error(std::string m) {
+  return {StatusCode::kIoError, std::move(m)};
+}
+inline Status internal_error(std::string m) {
+  return {StatusCode::kInternal, std::move(m)};
+}
 
 // A value or the Status that explains why there is none.
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value) : v_(std::move(value)) {}         // NOLINT(google-explicit-constructor)
   Result(Status status) : v_(std::move(status)) {}  // NOLINT(google-explicit-constructor)
 
   bool is_ok() const { return std::holds_alternative<T>(v_); }

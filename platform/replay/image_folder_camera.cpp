@@ -151,9 +151,7 @@ Status ImageFolderCamera::next(Frame* frame, std::chrono::milliseconds timeout) 
   if (!decoded) {
     ++stats_.errors;
     ++index_;
-    return Status(decoded.status().code() == StatusCode::kNotFound ? StatusCode::kDataLoss
-                                                                   : decoded.status().code(),
-                  decoded.status().message() + " (frame skipped)");
+    return Status(decoded.status().code(), decoded.status().message() + " (frame skipped)");
   }
   if (decoded->width() != format_.width || decoded->height() != format_.height) {
     ++stats_.errors;
