@@ -6,9 +6,10 @@ Each frame i has frameI_{pred,gt}_depth.npy (float32 metres), frameI_{pred,gt}_l
 metres). The frames differ in size and include every edge case of docs/EVAL.md: invalid ground
 truth (NaN, 0, negative, infinite), predictions <= 0 (clamped to 1 mm), '<UNK>' and out-of-range
 ground-truth labels (ignored), predicted labels 0 and >= num_classes (misses), a class that
-never occurs in the ground truth, unknown sectors on either side and obstacles beyond the cap.
-golden.json holds tools/fredsnet/metrics.py's result; tests/eval/metrics_golden_test.cpp
-checks the C++ accumulator against it.
+never occurs in the ground truth, unknown sectors on either side and obstacles beyond the cap,
+and frame 0 starts with hand-placed sectors on either side of the overrun and phantom
+boundaries (BOUNDARY_SECTORS). golden.json holds tools/fredsnet/metrics.py's result;
+tests/eval/metrics_golden_test.cpp checks the C++ accumulator against it.
 
     /usr/bin/python3 tools/make_eval_fixture.py [--out tests/fixtures/eval]
 """
@@ -31,7 +32,37 @@ SECTORS = 12
 SIZES = ((12, 24), (8, 16), (12, 24))  # (H, W) per frame
 
 
-def make_frame(rng: np.random.Generator, h: int, w: int):
+def _f32(x: float) -> float:
+    return float(np.float32(x))
+
+
+def _above(x: float) -> float:
+    return float(np.nextafter(np.float32(x), np.float32(np.inf)))
+
+
+def _below(x: float) -> float:
+    return float(np.nextafter(np.float32(x), np.float32(-np.inf)))
+
+
+# (pred state, pred range, gt state, gt range) for frame 0's first sectors, against the 6 m cap:
+# each boundary straddled by one float32 step, since the float ranges cannot lie exactly on
+# r_gt + 0.3 (0.3 is not a binary fraction).
+_F, _O, _U = metrics.FREE, metrics.OBSTACLE, metrics.UNKNOWN
+BOUNDARY_SECTORS = (
+    (_O, _f32(2.3), _O, 2.0),    # float32(2.3) < 2 + 0.3 in float64: not an overrun
+    (_O, _above(2.3), _O, 2.0),  # one step more: an overrun
+    (_F, 0.0, _O, _f32(5.7)),    # 6 > float32(5.7) + 0.3 (it is below 5.7): an overrun
+    (_F, 0.0, _O, _above(5.7)),  # 6 < that + 0.3: not an overrun
+    (_O, 2.0, _O, 4.0),          # exactly half: not a phantom (strict)
+    (_O, _below(2.0), _O, 4.0),  # just under half: a phantom
+    (_U, 3.0, _F, 0.0),          # predicted unknown (0 m) against free: phantom and unknown
+    (_U, 1.0, _U, 2.0),          # unknown truth: skipped, not counted as a predicted unknown
+    (_O, 9.0, _F, 0.0),          # an obstacle beyond the cap against free: neither
+    (_O, 5.0, _O, 1.0),          # far beyond the truth: an overrun
+)
+
+
+def make_frame(rng: np.random.Generator, h: int, w: int, first: bool):
     gt_depth = rng.uniform(0.3, 9.0, (h, w))
     pred_depth = gt_depth * np.exp(rng.normal(0.0, 0.2, (h, w)))
     flat = gt_depth.reshape(-1)
@@ -57,6 +88,9 @@ def make_frame(rng: np.random.Generator, h: int, w: int):
     pred_state = rng.choice(states, size=SECTORS, p=(0.2, 0.3, 0.5))
     gt_range = rng.uniform(0.2, 8.0, SECTORS)
     pred_range = rng.uniform(0.2, 8.0, SECTORS)
+    if first:
+        for i, (ps, pr, gs, gr) in enumerate(BOUNDARY_SECTORS):
+            pred_state[i], pred_range[i], gt_state[i], gt_range[i] = ps, pr, gs, gr
     return {
         "pred_depth": pred_depth.astype(np.float32),
         "gt_depth": gt_depth.astype(np.float32),
@@ -76,7 +110,8 @@ def golden(frames) -> dict:
                                      0.0)
         gt = metrics.sector_ranges(f["gt_sector_state"], f["gt_sector_range"], MAX_RANGE_M,
                                    np.nan)
-        m.add_frame(f["pred_depth"], f["gt_depth"], f["pred_labels"], f["gt_labels"], pred, gt)
+        m.add_frame(f["pred_depth"], f["gt_depth"], f["pred_labels"], f["gt_labels"], pred, gt,
+                    f["pred_sector_state"] == metrics.UNKNOWN)
     return m.result()
 
 
@@ -87,7 +122,7 @@ def main() -> int:
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     rng = np.random.default_rng(20261214)
-    frames = [make_frame(rng, h, w) for h, w in SIZES]
+    frames = [make_frame(rng, h, w, i == 0) for i, (h, w) in enumerate(SIZES)]
     # An even number of compared sectors, so the median is the mean of the middle two (the case
     # that is easiest to get wrong).
     known = sum(int(np.count_nonzero(f["gt_sector_state"] != metrics.UNKNOWN)) for f in frames)

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `panonav eval MODEL DIR [--json] [--threads N] [--limit N] [--sectors-config FILE]
-// [--isa NAME]`: runs the engine over every scene of a panonav-scenegen folder and reports
-// depth, semantic and free-space sector accuracy against the scenes' exact ground truth
-// (docs/EVAL.md).
+// [--isa NAME] [--truth depth|labels]`: runs the engine over every scene of a panonav-scenegen
+// folder and reports depth, semantic and free-space sector accuracy against the scenes' exact
+// ground truth (docs/EVAL.md).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -55,6 +55,11 @@ Status check_sectors_config(const nav::FreeSpaceOptions& o, const std::string& p
                             ": key 'footprint' makes sectors report clearance, which the "
                             "ground truth (ranges from the centre) cannot be compared with");
   }
+  if (!o.self_mask_image.empty()) {
+    return invalid_argument(path +
+                            ": key 'self_mask_image' masks a robot's body, but scenegen scenes "
+                            "show none; remove it");
+  }
   if (o.temporal_alpha != 1.0f) {
     return invalid_argument(path +
                             ": key 'temporal_alpha' filters across frames, but the scenes "
@@ -74,6 +79,33 @@ nav::FreeSpaceOptions scene_options(nav::FreeSpaceOptions o, const eval::SceneMe
   return o;
 }
 
+// What `--truth` substitutes for the model's output before the sectors are computed, so that
+// sector error can be put down to the depth, the labels or the free-space fusion itself.
+enum class Truth { kNone, kDepth, kLabels, kBoth };
+
+Result<Truth> parse_truth(const Args& args) {
+  if (!args.has("truth")) return Truth::kNone;
+  const std::string v = args.get("truth");
+  if (v == "depth") return Truth::kDepth;
+  if (v == "labels") return Truth::kLabels;
+  if (v == "both") return Truth::kBoth;
+  return invalid_argument("--truth must be depth, labels or both, got '" + v + "'");
+}
+
+const char* truth_name(Truth t) {
+  switch (t) {
+    case Truth::kDepth:
+      return "depth";
+    case Truth::kLabels:
+      return "labels";
+    case Truth::kBoth:
+      return "both";
+    case Truth::kNone:
+      break;
+  }
+  return "";
+}
+
 Result<int> floor_class(const FredsnetConfig& cfg, const std::string& model_path) {
   for (std::size_t c = 1; c < cfg.class_names.size(); ++c) {
     if (cfg.class_names[c] == "floor") return static_cast<int>(c);
@@ -90,8 +122,9 @@ struct Run {
 
 class Evaluator {
  public:
-  Evaluator(Engine& engine, const FredsnetConfig& cfg, const nav::FreeSpaceOptions& base)
-      : engine_(engine), cfg_(cfg), base_(base) {}
+  Evaluator(Engine& engine, const FredsnetConfig& cfg, const nav::FreeSpaceOptions& base,
+            Truth truth)
+      : engine_(engine), cfg_(cfg), base_(base), truth_(truth) {}
 
   Result<Run> run(const std::vector<eval::SceneFiles>& scenes, int floor) {
     const int w = cfg_.input_w;
@@ -154,14 +187,23 @@ class Evaluator {
     const int w = images_.width;
     const int h = images_.height;
     const auto stride = static_cast<std::size_t>(w);
-    const vision::DepthView pred_depth{out.depth, out.width, out.height,
-                                       static_cast<std::size_t>(out.width)};
-    const vision::LabelView pred_labels{out.labels, out.width, out.height,
-                                        static_cast<std::size_t>(out.width)};
-    PANONAV_RETURN_IF_ERROR(metrics.add_frame(pred_depth, {images_.depth.data(), w, h, stride},
-                                              pred_labels, {images_.labels.data(), w, h, stride}));
+    const vision::DepthView gt_depth{images_.depth.data(), w, h, stride};
+    const vision::LabelView gt_labels{images_.labels.data(), w, h, stride};
+    // The truth's invalid depth is NaN, which FreeSpace skips as it skips a model's bad pixels.
+    const vision::DepthView pred_depth =
+        truth_ == Truth::kDepth || truth_ == Truth::kBoth
+            ? gt_depth
+            : vision::DepthView{out.depth, out.width, out.height,
+                                static_cast<std::size_t>(out.width)};
+    const vision::LabelView pred_labels =
+        truth_ == Truth::kLabels || truth_ == Truth::kBoth
+            ? gt_labels
+            : vision::LabelView{out.labels, out.width, out.height,
+                                static_cast<std::size_t>(out.width)};
+    PANONAV_RETURN_IF_ERROR(metrics.add_frame(pred_depth, gt_depth, pred_labels, gt_labels));
 
-    auto fs = nav::FreeSpace::create(scene_options(base_, meta), out.width, out.height);
+    auto fs =
+        nav::FreeSpace::create(scene_options(base_, meta), pred_depth.width, pred_depth.height);
     if (!fs) return Status(fs.status().code(), f.json + ": " + fs.status().message());
     SectorScan scan;
     PANONAV_RETURN_IF_ERROR(fs->compute(pred_depth, pred_labels, scan));
@@ -173,6 +215,7 @@ class Evaluator {
   Engine& engine_;
   const FredsnetConfig& cfg_;
   nav::FreeSpaceOptions base_;
+  Truth truth_;
   eval::SceneImages images_;
   std::vector<float> input_;
 };
@@ -186,13 +229,15 @@ std::string json_number(double v) {
 }
 
 void print_json(const Run& r, const std::string& model_path, const std::string& dir,
-                const FredsnetConfig& cfg, const Engine& engine) {
+                const FredsnetConfig& cfg, const Engine& engine, Truth truth) {
   const eval::MetricsResult& m = r.metrics;
   const auto frames = static_cast<double>(m.frames);
   std::printf("{\"model\": %s, \"scenes\": %s, \"precision\": %s, \"isa\": %s, \"threads\": %d, ",
               json_quote(model_path).c_str(), json_quote(dir).c_str(),
               json_quote(cfg.precision).c_str(), json_quote(engine.isa_name()).c_str(),
               engine.threads());
+  std::printf("\"truth\": %s, ",
+              truth == Truth::kNone ? "null" : json_quote(truth_name(truth)).c_str());
   std::printf("\"frames\": %llu, \"ms_per_frame\": %s, \"depth_pixels\": %llu, ",
               static_cast<unsigned long long>(m.frames),
               json_number(frames > 0 ? r.ms_total / frames : std::nan("")).c_str(),
@@ -215,9 +260,15 @@ void print_json(const Run& r, const std::string& model_path, const std::string& 
     }
     std::printf("}, ");
   }
-  std::printf("\"sector_count\": %llu, \"sector_err_median_m\": %s, \"sector_err_mean_m\": %s}\n",
+  std::printf("\"sector_count\": %llu, \"sector_err_median_m\": %s, \"sector_err_mean_m\": %s, ",
               static_cast<unsigned long long>(m.sectors.count),
               json_number(m.sectors.median_m).c_str(), json_number(m.sectors.mean_m).c_str());
+  std::printf(
+      "\"sector_overrun_fraction\": %s, \"sector_phantom_fraction\": %s, "
+      "\"sector_unknown_fraction\": %s}\n",
+      json_number(m.sectors.overrun_fraction).c_str(),
+      json_number(m.sectors.phantom_fraction).c_str(),
+      json_number(m.sectors.unknown_fraction).c_str());
 }
 
 // A table cell: "-" where there is no value (no pixel of the class anywhere).
@@ -229,11 +280,15 @@ std::string cell(double v) {
 }
 
 void print_table(const Run& r, const std::string& model_path, const std::string& dir,
-                 const FredsnetConfig& cfg, const Engine& engine) {
+                 const FredsnetConfig& cfg, const Engine& engine, Truth truth) {
   const eval::MetricsResult& m = r.metrics;
   std::printf("model      %s (%s, %dx%d)\n", model_path.c_str(), cfg.precision.c_str(), cfg.input_w,
               cfg.input_h);
   std::printf("scenes     %llu from %s\n", static_cast<unsigned long long>(m.frames), dir.c_str());
+  if (truth != Truth::kNone) {
+    std::printf("truth      each scene's exact %s in place of the model's (--truth %s)\n",
+                truth == Truth::kBoth ? "depth and labels" : truth_name(truth), truth_name(truth));
+  }
   std::printf("engine     %.2f ms/frame mean (%d thread(s), %s kernels)\n",
               r.ms_total / static_cast<double>(m.frames), engine.threads(), engine.isa_name());
   std::printf("depth      MRE %.4f  MAE %.4f m  RMSE %.4f m  RMSElog %.4f  (%llu pixels)\n",
@@ -243,8 +298,10 @@ void print_table(const Run& r, const std::string& model_path, const std::string&
               m.depth.delta[1], m.depth.delta[2]);
   std::printf("semantic   mIoU %.4f  mAcc %.4f  floor IoU %.4f  (%d classes present)\n",
               m.semantic.miou, m.semantic.macc, m.semantic.floor_iou, m.semantic.classes_present);
-  std::printf("sectors    error median %.3f m  mean %.3f m  (%llu sectors)\n\n", m.sectors.median_m,
+  std::printf("sectors    error median %.3f m  mean %.3f m  (%llu sectors)\n", m.sectors.median_m,
               m.sectors.mean_m, static_cast<unsigned long long>(m.sectors.count));
+  std::printf("           overrun %.4f  phantom %.4f  unknown %.4f\n\n", m.sectors.overrun_fraction,
+              m.sectors.phantom_fraction, m.sectors.unknown_fraction);
   std::printf("%-12s %12s %8s %8s\n", "class", "gt pixels", "IoU", "Acc");
   for (std::size_t c = 1; c < r.class_iou.size(); ++c) {
     std::printf("%-12s %12llu %8s %8s\n", cfg.class_names[c].c_str(),
@@ -260,6 +317,8 @@ int cmd_eval(const Args& args) {
   if (!threads) return fail(threads.status());
   auto limit = args.get_int_or("limit", 0);  // 0: every scene
   if (!limit) return fail(limit.status());
+  auto truth = parse_truth(args);
+  if (!truth) return usage_error(truth.status(), args.spec());
   const std::string& model_path = args.positional()[0];
   const std::string& dir = args.positional()[1];
 
@@ -284,13 +343,13 @@ int cmd_eval(const Args& args) {
   opts.isa = args.get("isa");
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());
-  Evaluator evaluator(*engine, cfg, base);
+  Evaluator evaluator(*engine, cfg, base, *truth);
   auto run = evaluator.run(*scenes, *floor);
   if (!run) return fail(run.status());
   if (args.flag("json")) {
-    print_json(*run, model_path, dir, cfg, *engine);
+    print_json(*run, model_path, dir, cfg, *engine, *truth);
   } else {
-    print_table(*run, model_path, dir, cfg, *engine);
+    print_table(*run, model_path, dir, cfg, *engine, *truth);
   }
   return 0;
 }

@@ -46,10 +46,17 @@ Status SectorErrors::add(const SectorScan& pred, const SectorScan& truth, double
   for (int i = 0; i < truth.count; ++i) {
     const Sector& t = truth.sectors[static_cast<std::size_t>(i)];
     if (t.state == SectorState::kUnknown) continue;
-    const double rp = sector_range_m(pred.sectors[static_cast<std::size_t>(i)], max_range_m, 0.0);
-    const double err = std::abs(rp - sector_range_m(t, max_range_m, 0.0));
+    const Sector& p = pred.sectors[static_cast<std::size_t>(i)];
+    const double rp = sector_range_m(p, max_range_m, 0.0);
+    const double rg = sector_range_m(t, max_range_m, 0.0);
+    const double err = std::abs(rp - rg);
     errors_[size_++] = err;
     sum_ += err;
+    // The exact expressions of tools/fredsnet/metrics.py, so that ranges near a boundary fall on
+    // the same side in both.
+    if (rp > rg + kSectorOverrunMarginM) ++overruns_;
+    if (rp < kSectorPhantomRatio * rg) ++phantoms_;
+    if (p.state == SectorState::kUnknown) ++unknowns_;
   }
   return Status::ok();
 }
@@ -59,6 +66,7 @@ SectorMetrics SectorErrors::result() {
   m.count = size_;
   if (size_ == 0) {
     m.median_m = m.mean_m = std::numeric_limits<double>::quiet_NaN();
+    m.overrun_fraction = m.phantom_fraction = m.unknown_fraction = m.median_m;
     return m;
   }
   const auto first = errors_.begin();
@@ -70,7 +78,11 @@ SectorMetrics SectorErrors::result() {
     // The lower middle is the largest of the half before mid.
     m.median_m = 0.5 * (*std::max_element(first, mid) + *mid);
   }
-  m.mean_m = sum_ / static_cast<double>(size_);
+  const auto n = static_cast<double>(size_);
+  m.mean_m = sum_ / n;
+  m.overrun_fraction = static_cast<double>(overruns_) / n;
+  m.phantom_fraction = static_cast<double>(phantoms_) / n;
+  m.unknown_fraction = static_cast<double>(unknowns_) / n;
   return m;
 }
 

@@ -3,6 +3,8 @@
 // metres (free = the cap, an obstacle its range capped, a predicted unknown 0 m because the
 // robot must treat it as blocked), sectors of unknown ground truth are skipped, and the error is
 // |r_pred - r_gt|. The median needs every error, so storage for all of them is reserved once.
+// The median hides which way a sector is wrong, and reporting an obstacle farther than it is can
+// drive the robot into it, so the overrun, phantom and unknown fractions count that separately.
 #pragma once
 
 #include <cstddef>
@@ -14,10 +16,21 @@
 
 namespace panonav::eval {
 
+// A compared sector is an overrun when r_pred > r_gt + kSectorOverrunMarginM (strict, in
+// double): reported farther than the truth by more than a margin that absorbs the estimator's
+// small biases. 0.3 is not a binary fraction, so no pair of float ranges lies exactly on it.
+inline constexpr double kSectorOverrunMarginM = 0.3;
+// A compared sector is a phantom when r_pred < kSectorPhantomRatio * r_gt (strict): blocked at
+// under half its true range, so the robot stops or detours for nothing. A predicted unknown
+// (0 m) is one wherever r_gt > 0.
+inline constexpr double kSectorPhantomRatio = 0.5;
+
 struct SectorMetrics {
   std::uint64_t count = 0;  // sectors compared
   // NaN when count == 0; the median of an even count is the mean of the middle two.
   double median_m = 0, mean_m = 0;
+  // Fractions of `count` (NaN when count == 0): overruns, phantoms, predicted unknowns.
+  double overrun_fraction = 0, phantom_fraction = 0, unknown_fraction = 0;
 };
 
 // The range a sector counts as: see the file comment. `unknown_m` is what an unknown sector
@@ -44,6 +57,7 @@ class SectorErrors {
   std::vector<double> errors_;  // [0, size_) in use
   std::size_t size_ = 0;
   double sum_ = 0;
+  std::uint64_t overruns_ = 0, phantoms_ = 0, unknowns_ = 0;
 };
 
 }  // namespace panonav::eval

@@ -101,7 +101,9 @@ TEST_F(EvalCli, JsonReportHasEveryKeyInRange) {
   EXPECT_GE(number(doc, "rmse"), number(doc, "mae"));
   EXPECT_LE(number(doc, "sector_err_median_m"), 10.0);  // both sides are capped at 10 m
   EXPECT_LE(number(doc, "sector_err_mean_m"), 10.0);
-  for (const char* key : {"delta1", "delta2", "delta3", "miou", "macc", "floor_iou"}) {
+  for (const char* key :
+       {"delta1", "delta2", "delta3", "miou", "macc", "floor_iou", "sector_overrun_fraction",
+        "sector_phantom_fraction", "sector_unknown_fraction"}) {
     EXPECT_GE(number(doc, key), 0.0) << key;
     EXPECT_LE(number(doc, key), 1.0) << key;
   }
@@ -112,6 +114,59 @@ TEST_F(EvalCli, JsonReportHasEveryKeyInRange) {
   EXPECT_EQ(iou->members().size(), 13u);  // classes 1..13 by name
   ASSERT_NE(iou->find("floor"), nullptr);
   EXPECT_DOUBLE_EQ(iou->find("floor")->as_double(), number(doc, "floor_iou"));
+  ASSERT_NE(doc.find("truth"), nullptr);
+  EXPECT_TRUE(doc.find("truth")->is_null());
+}
+
+// --truth puts the scene's own depth or labels where the model's were: their metrics become
+// exact, and the sectors change because they are computed from them.
+TEST_F(EvalCli, TruthStandsInForTheModel) {
+  const auto model = eval(kModel + " " + dir("scenes") + " --json");
+  ASSERT_EQ(model.code, 0) << model.out;
+  const json::Value m = parse_json(model.out);
+  const auto depth = eval(kModel + " " + dir("scenes") + " --json --truth depth");
+  ASSERT_EQ(depth.code, 0) << depth.out;
+  const json::Value d = parse_json(depth.out);
+  ASSERT_NE(d.find("truth"), nullptr);
+  EXPECT_EQ(d.find("truth")->text(), "depth");
+  EXPECT_EQ(number(d, "mre"), 0.0);
+  EXPECT_EQ(number(d, "rmse_log"), 0.0);
+  EXPECT_EQ(number(d, "delta1"), 1.0);
+  EXPECT_EQ(number(d, "depth_pixels"), number(m, "depth_pixels"));
+  EXPECT_EQ(number(d, "miou"), number(m, "miou"));  // the labels are still the model's
+  EXPECT_EQ(number(d, "sector_count"), number(m, "sector_count"));
+  EXPECT_NE(number(d, "sector_err_mean_m"), number(m, "sector_err_mean_m"));
+
+  const auto labels = eval(kModel + " " + dir("scenes") + " --json --truth labels");
+  ASSERT_EQ(labels.code, 0) << labels.out;
+  const json::Value l = parse_json(labels.out);
+  EXPECT_EQ(number(l, "miou"), 1.0);
+  EXPECT_EQ(number(l, "macc"), 1.0);
+  EXPECT_EQ(number(l, "mre"), number(m, "mre"));  // the depth is still the model's
+  EXPECT_NE(number(l, "sector_err_mean_m"), number(m, "sector_err_mean_m"));
+
+  // Both exact: what is left is the free-space estimator's own error against the scenes' exact
+  // sectors (docs/SCENEGEN.md computes them analytically, not with FreeSpace): within 0.05 m
+  // at this 128 x 64 size, where one pixel row is 2.8 degrees.
+  const auto both = eval(kModel + " " + dir("scenes") + " --json --truth both");
+  ASSERT_EQ(both.code, 0) << both.out;
+  const json::Value b = parse_json(both.out);
+  EXPECT_EQ(b.find("truth")->text(), "both");
+  EXPECT_EQ(number(b, "mre"), 0.0);
+  EXPECT_EQ(number(b, "miou"), 1.0);
+  EXPECT_LE(number(b, "sector_err_median_m"), 0.05);
+  EXPECT_LT(number(b, "sector_err_median_m"), number(m, "sector_err_median_m"));
+
+  const auto table = eval(kModel + " " + dir("scenes") + " --truth depth --limit 1");
+  ASSERT_EQ(table.code, 0) << table.out;
+  EXPECT_NE(table.out.find("exact depth"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("overrun"), std::string::npos) << table.out;
+
+  const auto bad = eval(kModel + " " + dir("scenes") + " --truth rgb");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--truth must be depth, labels or both, got 'rgb'"), std::string::npos)
+      << bad.out;
+  EXPECT_NE(bad.out.find("usage: panonav eval MODEL DIR"), std::string::npos) << bad.out;
 }
 
 TEST_F(EvalCli, LimitAndTable) {
@@ -194,6 +249,10 @@ TEST_F(EvalCli, BadInputIsNamed) {
   std::ofstream(config) << "mount_height = 1.0\n";
   expect_fail(eval(kModel + " " + dir("scenes") + " --sectors-config " + config),
               "key 'mount_height' is taken from each scene's JSON");
+  const std::string masked = dir("mask.conf");
+  std::ofstream(masked) << "self_mask_image = body.png\n";
+  expect_fail(eval(kModel + " " + dir("scenes") + " --sectors-config " + masked),
+              "key 'self_mask_image' masks a robot's body, but scenegen scenes show none");
   expect_fail(eval(kModel + " " + dir("scenes") + " --sectors-config " + dir("none.conf")),
               "none.conf");
   expect_fail(eval("/nonexistent/model.safetensors " + dir("scenes")),

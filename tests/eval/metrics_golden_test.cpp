@@ -101,6 +101,10 @@ TEST(MetricsGolden, MatchesThePythonMetrics) {
   expect_close(*g.find("floor_iou"), r.semantic.floor_iou, "floor_iou");
   expect_close(*g.find("sector_err_median_m"), r.sectors.median_m, "sector_err_median_m");
   expect_close(*g.find("sector_err_mean_m"), r.sectors.mean_m, "sector_err_mean_m");
+  // Counts over a few dozen sectors: equal, not just close, or a boundary case fell differently.
+  EXPECT_EQ(r.sectors.overrun_fraction, g.find("sector_overrun_fraction")->as_double());
+  EXPECT_EQ(r.sectors.phantom_fraction, g.find("sector_phantom_fraction")->as_double());
+  EXPECT_EQ(r.sectors.unknown_fraction, g.find("sector_unknown_fraction")->as_double());
   const auto& iou = g.find("class_iou")->items();
   const auto& acc = g.find("class_acc")->items();
   ASSERT_EQ(iou.size(), static_cast<std::size_t>(classes));

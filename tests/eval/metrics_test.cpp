@@ -175,11 +175,53 @@ TEST(SectorMetrics, RulesMedianOfEvenCountAndMean) {
   EXPECT_EQ(r.sectors.count, 4u);
   EXPECT_DOUBLE_EQ(r.sectors.median_m, 0.75);  // errors 0, 0.5, 1, 4
   EXPECT_DOUBLE_EQ(r.sectors.mean_m, 5.5 / 4);
+  // Free 10 vs 9 overruns; the predicted unknown (0 vs 4) is a phantom and the only unknown.
+  EXPECT_DOUBLE_EQ(r.sectors.overrun_fraction, 0.25);
+  EXPECT_DOUBLE_EQ(r.sectors.phantom_fraction, 0.25);
+  EXPECT_DOUBLE_EQ(r.sectors.unknown_fraction, 0.25);
+}
+
+TEST(SectorMetrics, OverrunAndPhantomBoundariesAreStrict) {
+  Metrics m = make();
+  // 2.3f is just below 2 + 0.3 in double, the next float just above; 5.7f is below 5.7, so the
+  // free 6 m cap overruns it and not the next float. Exactly half (2 of 4) is no phantom, a
+  // float under is; a predicted unknown is one against free, and not over unknown truth.
+  const float up23 = std::nextafter(2.3f, 3.0f);
+  const float up57 = std::nextafter(5.7f, 6.0f);
+  const float below2 = std::nextafter(2.0f, 0.0f);
+  ASSERT_TRUE(m.add_sectors(scan({{kObstacle, 2.3f},
+                                  {kObstacle, up23},
+                                  {kFree, 0.0f},
+                                  {kFree, 0.0f},
+                                  {kObstacle, 2.0f},
+                                  {kObstacle, below2},
+                                  {kUnknown, 3.0f},
+                                  {kUnknown, 1.0f}}),
+                            scan({{kObstacle, 2.0f},
+                                  {kObstacle, 2.0f},
+                                  {kObstacle, 5.7f},
+                                  {kObstacle, up57},
+                                  {kObstacle, 4.0f},
+                                  {kObstacle, 4.0f},
+                                  {kFree, 0.0f},
+                                  {kUnknown, 2.0f}}),
+                            6.0)
+                  .is_ok());
+  const MetricsResult r = m.result();
+  EXPECT_EQ(r.sectors.count, 7u);
+  EXPECT_DOUBLE_EQ(r.sectors.overrun_fraction, 2.0 / 7);
+  EXPECT_DOUBLE_EQ(r.sectors.phantom_fraction, 2.0 / 7);
+  EXPECT_DOUBLE_EQ(r.sectors.unknown_fraction, 1.0 / 7);
+  EXPECT_EQ(kSectorOverrunMarginM, 0.3);
+  EXPECT_EQ(kSectorPhantomRatio, 0.5);
 }
 
 TEST(SectorMetrics, MedianOfOddCountAndNoSectors) {
   Metrics m = make();
   EXPECT_TRUE(std::isnan(m.result().sectors.median_m));
+  EXPECT_TRUE(std::isnan(m.result().sectors.overrun_fraction));
+  EXPECT_TRUE(std::isnan(m.result().sectors.phantom_fraction));
+  EXPECT_TRUE(std::isnan(m.result().sectors.unknown_fraction));
   ASSERT_TRUE(m.add_sectors(scan({{kObstacle, 1.0f}, {kObstacle, 5.0f}, {kObstacle, 2.0f}}),
                             scan({{kObstacle, 1.5f}, {kObstacle, 1.0f}, {kObstacle, 4.0f}}), 10.0)
                   .is_ok());

@@ -14,6 +14,12 @@ import numpy as np
 
 MIN_PRED_DEPTH_M = 1e-3  # predictions are clamped here before ratios and logarithms
 DELTA_BASE = 1.25
+# A compared sector is an overrun when r_pred > r_gt + OVERRUN_MARGIN_M (reported farther than
+# the truth: the unsafe error) and a phantom when r_pred < PHANTOM_RATIO * r_gt (blocked at under
+# half its true range), both strict and in float64, with the same expressions as
+# src/eval/sector_errors.hpp so that a range near a boundary falls on the same side in both.
+OVERRUN_MARGIN_M = 0.3
+PHANTOM_RATIO = 0.5
 
 # Sector states as SectorState in include/panonav/sectors.hpp.
 UNKNOWN, FREE, OBSTACLE = 0, 1, 2
@@ -62,14 +68,19 @@ class Metrics:
         self.confusion = np.zeros((num_classes, num_classes), dtype=np.int64)
         self.gt_total = np.zeros(num_classes, dtype=np.int64)
         self.sector_errors: List[np.ndarray] = []
+        self.sector_overruns = 0
+        self.sector_phantoms = 0
+        self.sector_unknowns = 0
 
     def add_frame(self, pred_depth, gt_depth, pred_labels, gt_labels,
-                  pred_sectors=None, gt_sectors=None) -> None:
+                  pred_sectors=None, gt_sectors=None, pred_unknown=None) -> None:
         """Adds one frame.
 
         pred_depth, gt_depth: H x W metres; ground truth NaN, infinite or <= 0 is invalid.
         pred_labels, gt_labels: H x W class ids. pred_sectors, gt_sectors: 1-D per-sector ranges
         in metres as sector_ranges() gives them (ground truth NaN = unknown, skipped).
+        pred_unknown: with sectors, 1-D bool, the predicted sectors whose state is unknown
+        (sector_ranges() made them 0 m, which an obstacle at 0 m would also be).
         """
         pred_depth = np.asarray(pred_depth)
         gt_depth = np.asarray(gt_depth)
@@ -80,11 +91,12 @@ class Metrics:
                              f"labels {pred_labels.shape} vs {gt_labels.shape}")
         self._add_depth(pred_depth.astype(np.float64), gt_depth.astype(np.float64))
         self._add_labels(pred_labels.astype(np.int64), gt_labels.astype(np.int64))
-        if (pred_sectors is None) != (gt_sectors is None):
-            raise ValueError("pred_sectors and gt_sectors must be given together")
+        if len({pred_sectors is None, gt_sectors is None, pred_unknown is None}) > 1:
+            raise ValueError("pred_sectors, gt_sectors and pred_unknown must be given together")
         if pred_sectors is not None:
             self._add_sectors(np.asarray(pred_sectors, dtype=np.float64),
-                              np.asarray(gt_sectors, dtype=np.float64))
+                              np.asarray(gt_sectors, dtype=np.float64),
+                              np.asarray(pred_unknown, dtype=bool))
         self.frames += 1
 
     def _add_depth(self, pred: np.ndarray, gt: np.ndarray) -> None:
@@ -113,11 +125,17 @@ class Metrics:
         flat = g[inside] * c + p[inside]
         self.confusion += np.bincount(flat, minlength=c * c).reshape(c, c)
 
-    def _add_sectors(self, pred: np.ndarray, gt: np.ndarray) -> None:
-        if pred.shape != gt.shape or pred.ndim != 1:
-            raise ValueError(f"sector arrays must be 1-D and alike: {pred.shape} vs {gt.shape}")
+    def _add_sectors(self, pred: np.ndarray, gt: np.ndarray, unknown: np.ndarray) -> None:
+        if pred.shape != gt.shape or pred.ndim != 1 or unknown.shape != pred.shape:
+            raise ValueError(f"sector arrays must be 1-D and alike: {pred.shape} vs {gt.shape} "
+                             f"vs {unknown.shape}")
         known = ~np.isnan(gt)
-        self.sector_errors.append(np.abs(pred[known] - gt[known]))
+        p = pred[known]
+        g = gt[known]
+        self.sector_errors.append(np.abs(p - g))
+        self.sector_overruns += int(np.count_nonzero(p > g + OVERRUN_MARGIN_M))
+        self.sector_phantoms += int(np.count_nonzero(p < PHANTOM_RATIO * g))
+        self.sector_unknowns += int(np.count_nonzero(unknown[known]))
 
     def class_iou(self) -> List[Optional[float]]:
         """IoU per class (index 0 included, always None); None where TP + FP + FN is 0."""
@@ -149,6 +167,10 @@ class Metrics:
         present = [k for k in range(1, self.num_classes) if self.gt_total[k] > 0]
         errors = (np.concatenate(self.sector_errors) if self.sector_errors
                   else np.zeros(0, dtype=np.float64))
+
+        def sector_fraction(count: int) -> Optional[float]:
+            return count / errors.size if errors.size else None
+
         return {
             "frames": self.frames,
             "depth_pixels": n,
@@ -168,6 +190,9 @@ class Metrics:
             "sector_count": int(errors.size),
             "sector_err_median_m": float(np.median(errors)) if errors.size else None,
             "sector_err_mean_m": float(np.mean(errors)) if errors.size else None,
+            "sector_overrun_fraction": sector_fraction(self.sector_overruns),
+            "sector_phantom_fraction": sector_fraction(self.sector_phantoms),
+            "sector_unknown_fraction": sector_fraction(self.sector_unknowns),
         }
 
 

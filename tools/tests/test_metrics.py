@@ -169,25 +169,83 @@ class SectorMetricsTest(unittest.TestCase):
         lab = flat_labels(1, 1)
         # Frame 1 errors: 1, 0 (third sector skipped: gt unknown). Frame 2: 10 (predicted
         # unknown counts as 0 m against a free 10 m), 3.
-        m.add_frame(one, one, lab, lab, [3.0, 5.0, 0.0], [2.0, 5.0, np.nan])
-        m.add_frame(one, one, lab, lab, [0.0, 1.0], [10.0, 4.0])
+        m.add_frame(one, one, lab, lab, [3.0, 5.0, 0.0], [2.0, 5.0, np.nan],
+                    [False, False, True])
+        m.add_frame(one, one, lab, lab, [0.0, 1.0], [10.0, 4.0], [True, False])
         r = m.result()
         self.assertEqual(r["sector_count"], 4)
         self.assertEqual(r["sector_err_median_m"], 2.0)  # mean of the middle two, 1 and 3
         self.assertEqual(r["sector_err_mean_m"], 3.5)
+        # 3 vs 2 is the overrun; 0 vs 10 and 1 vs 4 the phantoms; the unknown prediction over
+        # unknown truth is skipped, so one of four is a predicted unknown.
+        self.assertEqual(r["sector_overrun_fraction"], 0.25)
+        self.assertEqual(r["sector_phantom_fraction"], 0.5)
+        self.assertEqual(r["sector_unknown_fraction"], 0.25)
 
     def test_odd_count_median_and_no_sectors(self):
         m = Metrics(C, FLOOR)
         one = np.ones((1, 1))
         lab = flat_labels(1, 1)
         r = m.result()
-        self.assertIsNone(r["sector_err_median_m"])
-        m.add_frame(one, one, lab, lab, [1.0, 2.0, 9.0], [1.5, 0.0, 4.0])
+        for key in ("sector_err_median_m", "sector_overrun_fraction", "sector_phantom_fraction",
+                    "sector_unknown_fraction"):
+            self.assertIsNone(r[key], key)
+        m.add_frame(one, one, lab, lab, [1.0, 2.0, 9.0], [1.5, 0.0, 4.0], [False] * 3)
         r = m.result()
         self.assertEqual(r["sector_err_median_m"], 2.0)
         self.assertAlmostEqual(r["sector_err_mean_m"], 7.5 / 3, places=12)
+        # 2 vs 0 and 9 vs 4 overrun; nothing is under half (1 vs 1.5 is two thirds).
+        self.assertAlmostEqual(r["sector_overrun_fraction"], 2 / 3, places=12)
+        self.assertEqual(r["sector_phantom_fraction"], 0.0)
+        self.assertEqual(r["sector_unknown_fraction"], 0.0)
         with self.assertRaises(ValueError):
             m.add_frame(one, one, lab, lab, [1.0], None)
+        with self.assertRaises(ValueError):
+            m.add_frame(one, one, lab, lab, [1.0], [1.0])  # no pred_unknown
+        with self.assertRaises(ValueError):
+            m.add_frame(one, one, lab, lab, [1.0], [1.0], [False, True])
+
+    def one_frame_flags(self, pred_states, pred_ranges, gt_states, gt_ranges, max_range=6.0):
+        """The sector result of one frame from states and float32 ranges, as eval has them."""
+        pred_ranges = np.asarray(pred_ranges, dtype=np.float32)
+        gt_ranges = np.asarray(gt_ranges, dtype=np.float32)
+        pred = metrics.sector_ranges(pred_states, pred_ranges, max_range, 0.0)
+        gt = metrics.sector_ranges(gt_states, gt_ranges, max_range, np.nan)
+        m = Metrics(C, FLOOR)
+        one = np.ones((1, 1))
+        lab = flat_labels(1, 1)
+        m.add_frame(one, one, lab, lab, pred, gt, np.asarray(pred_states) == UNKNOWN)
+        return m.result()
+
+    def test_overrun_is_strict_and_in_float64(self):
+        # float32(2.3) is just below 2 + 0.3, the next float32 just above; float32(5.7) is just
+        # below 5.7, so a free prediction (the 6 m cap) overruns it by more than 0.3 m, and the
+        # next float32 not. An obstacle beyond the cap against free truth is 6 vs 6.
+        up = float(np.nextafter(np.float32(2.3), np.float32(np.inf)))
+        up57 = float(np.nextafter(np.float32(5.7), np.float32(np.inf)))
+        for pred, gt, want in (((OBSTACLE, 2.3), (OBSTACLE, 2.0), 0.0),
+                               ((OBSTACLE, up), (OBSTACLE, 2.0), 1.0),
+                               ((FREE, 0.0), (OBSTACLE, 5.7), 1.0),
+                               ((FREE, 0.0), (OBSTACLE, up57), 0.0),
+                               ((OBSTACLE, 9.0), (FREE, 0.0), 0.0),
+                               ((OBSTACLE, 1.0), (OBSTACLE, 1.0), 0.0)):
+            r = self.one_frame_flags([pred[0]], [pred[1]], [gt[0]], [gt[1]])
+            self.assertEqual(r["sector_overrun_fraction"], want, (pred, gt))
+            self.assertEqual(r["sector_phantom_fraction"], 0.0, (pred, gt))
+
+    def test_phantom_is_strict_and_counts_predicted_unknowns(self):
+        below = float(np.nextafter(np.float32(2.0), np.float32(0.0)))
+        r = self.one_frame_flags([OBSTACLE, OBSTACLE, UNKNOWN, UNKNOWN, OBSTACLE],
+                                 [2.0, below, 3.0, 1.0, 0.0],
+                                 [OBSTACLE, OBSTACLE, FREE, UNKNOWN, OBSTACLE],
+                                 [4.0, 4.0, 0.0, 2.0, 0.0])
+        # Exactly half is not a phantom, a float step under is; the predicted unknown against
+        # free (0 vs 6) is one and the only unknown counted (the one over unknown truth is
+        # skipped); 0 m against 0 m truth is neither.
+        self.assertEqual(r["sector_count"], 4)
+        self.assertEqual(r["sector_phantom_fraction"], 0.5)
+        self.assertEqual(r["sector_unknown_fraction"], 0.25)
+        self.assertEqual(r["sector_overrun_fraction"], 0.0)
 
 
 class LoadSceneTest(unittest.TestCase):
@@ -238,6 +296,9 @@ class EvalFixtureTest(unittest.TestCase):
         self.assertGreater(fresh["metrics"]["sector_count"], 0)
         self.assertEqual(fresh["metrics"]["sector_count"] % 2, 0)
         self.assertIsNone(fresh["metrics"]["class_acc"][3])  # the class absent from the truth
+        for key in ("sector_overrun_fraction", "sector_phantom_fraction",
+                    "sector_unknown_fraction"):
+            self.assertGreater(fresh["metrics"][key], 0.0, key)
 
 
 if __name__ == "__main__":
