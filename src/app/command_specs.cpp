@@ -2,6 +2,7 @@
 #include "app/command_specs.hpp"
 
 #include "linux/v4l2_camera.hpp"
+#include "nav/self_mask.hpp"
 
 namespace panonav::app {
 namespace {
@@ -73,6 +74,79 @@ constexpr OptionSpec kSectorsOptions[] = {
     {.name = "plot", .value = "FILE.png", .help = "also draw the scan seen from above"},
 };
 
+// The --frames defaults are nav::SelfMaskOptions' (checked below), so that the help tells the
+// truth about what an option left out does.
+constexpr OptionSpec kMaskOptions[] = {
+    {.name = "out",
+     .value = "MASK.png",
+     .help = "the mask to write: 8-bit grey, 255 = body, 0 = world",
+     .required = true},
+    {.name = "frames",
+     .value = "DIR|RECORDING",
+     .help = "frames taken while the robot moves: a folder of PNG/JPEG panoramas, or a raw "
+             "recording of `panonav record`"},
+    {.name = "painted",
+     .value = "IMAGE",
+     .help = "a panorama with the robot's body painted in one flat colour (PNG: JPEG blurs the "
+             "paint's edge)"},
+    {.name = "size",
+     .value = "WxH",
+     .help = "the mask's size: the maps', which is the model's input",
+     .fallback = "512x256"},
+    {.name = "threshold",
+     .value = "N",
+     .help = "with --frames: a pixel whose every channel varies by at most N is static",
+     .fallback = "12",
+     .min = 0,
+     .max = 255},
+    {.name = "open",
+     .value = "R",
+     .help = "with --frames: radius of the opening that removes static speckle",
+     .fallback = "1",
+     .min = 0,
+     .max = 64},
+    {.name = "close",
+     .value = "R",
+     .help = "with --frames: radius of the closing that fills holes in the body",
+     .fallback = "3",
+     .min = 0,
+     .max = 64},
+    {.name = "every",
+     .value = "K",
+     .help = "with --frames: use every K-th frame (the first, the K+1-th, ...)",
+     .fallback = "1",
+     .min = 1,
+     .max = 1000000},
+    {.name = "limit",
+     .value = "N",
+     .help = "with --frames: use at most N frames (after --every)",
+     .default_note = "every frame",
+     .min = 2,
+     .max = 100000000},
+    {.name = "color",
+     .value = "RRGGBB",
+     .help = "with --painted: the paint's colour, in hex",
+     .fallback = "ff00ff"},
+    {.name = "tolerance",
+     .value = "N",
+     .help = "with --painted: a pixel within N of the colour in every channel is body",
+     .fallback = "40",
+     .min = 0,
+     .max = 255},
+};
+
+constexpr int mask_default(std::string_view option) {
+  int v = 0;
+  for (const OptionSpec& o : kMaskOptions) {
+    if (o.name != option) continue;
+    for (char c : o.fallback) v = v * 10 + (c - '0');
+  }
+  return v;
+}
+static_assert(mask_default("threshold") == nav::SelfMaskOptions{}.threshold);
+static_assert(mask_default("open") == nav::SelfMaskOptions{}.open_radius);
+static_assert(mask_default("close") == nav::SelfMaskOptions{}.close_radius);
+
 constexpr OperandSpec kEvalOperands[] = {kModel, kScenes};
 constexpr OptionSpec kEvalOptions[] = {
     kJson,
@@ -83,6 +157,11 @@ constexpr OptionSpec kEvalOptions[] = {
      .help = "free-space options file; the camera and sector keys come from each scene",
      .default_note = "the built-in options"},
     kIsa,
+    {.name = "truth",
+     .value = "depth|labels|both",
+     .help = "compute the sectors from the scene's exact depth or labels instead of the "
+             "model's, to tell its errors from the free-space fusion's",
+     .default_note = "the model's output"},
 };
 
 constexpr OperandSpec kCalibrateOperands[] = {
@@ -203,6 +282,14 @@ constexpr CommandSpec kCommands[] = {
      .summary = "free-space sectors of one depth map and label image",
      .operands = kSectorsOperands,
      .options = kSectorsOptions},
+    {.name = "mask",
+     .summary = "self mask: which pixels see the robot's own body (docs/SECTORS.md)",
+     .options = kMaskOptions,
+     .details = "Give --frames or --painted. With --frames, the pixels that stay the same while "
+                "the robot moves and touch the bottom row are body (frames resized to --size as "
+                "the daemon resizes them). With --painted, the pixels within --tolerance of "
+                "--color are body, and each mask pixel is body where more than half of the "
+                "image area it covers is."},
     {.name = "eval",
      .summary = "depth, semantic and sector accuracy on scenegen scenes",
      .operands = kEvalOperands,

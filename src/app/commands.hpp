@@ -12,6 +12,7 @@ namespace panonav::app {
 int cmd_infer(const Args& args);
 int cmd_bench(const Args& args);
 int cmd_sectors(const Args& args);
+int cmd_mask(const Args& args);
 int cmd_eval(const Args& args);
 int cmd_calibrate(const Args& args);
 int cmd_inspect(const Args& args);

@@ -35,10 +35,10 @@ struct Handler {
 
 // Every entry of command_specs() needs one; a missing one is reported, not a crash.
 constexpr Handler kHandlers[] = {
-    {"infer", cmd_infer},     {"bench", cmd_bench},         {"sectors", cmd_sectors},
-    {"eval", cmd_eval},       {"calibrate", cmd_calibrate}, {"inspect", cmd_inspect},
-    {"record", cmd_record},   {"replay", cmd_replay},       {"run", cmd_run},
-    {"version", cmd_version}, {"help", cmd_help},
+    {"infer", cmd_infer},     {"bench", cmd_bench},     {"sectors", cmd_sectors},
+    {"mask", cmd_mask},       {"eval", cmd_eval},       {"calibrate", cmd_calibrate},
+    {"inspect", cmd_inspect}, {"record", cmd_record},   {"replay", cmd_replay},
+    {"run", cmd_run},         {"version", cmd_version}, {"help", cmd_help},
 };
 
 const Handler* find_handler(std::string_view name) {

@@ -481,11 +481,14 @@ TEST(Cli, HelpListsTheOptionsTheCommandsUse) {
   const std::pair<std::string, std::set<std::string>> expected[] = {
       {"infer", {"out", "threads", "isa", "resize"}},
       {"bench", {"threads", "frames", "isa", "peak", "json"}},
-      {"eval", {"json", "threads", "limit", "sectors-config", "isa"}},
+      {"eval", {"json", "threads", "limit", "sectors-config", "isa", "truth"}},
       {"inspect", {"json", "threads", "isa"}},
       {"record", {"device", "frames", "out", "format", "width", "height", "buffers"}},
       {"replay", {"model", "frames", "out", "threads", "config"}},
       {"sectors", {"config", "json", "plot"}},
+      {"mask",
+       {"out", "frames", "painted", "size", "threshold", "open", "close", "every", "limit", "color",
+        "tolerance"}},
       {"calibrate", {"out", "limit", "threads", "resize"}},
       {"run", {"config", "check"}},
   };
