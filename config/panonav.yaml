@@ -48,13 +48,14 @@ sectors:
   boundary_bridge: 12
   boundary_percentile: 10.0
   disagreement_ratio: 1.5
-  on_disagreement: unknown    # or nearer
+  unknown_ratio: 4            # disagreeing ranges further apart: unknown, not the nearer
   depth_scale_min: 0.25       # depth scale fitted to the floor
   depth_scale_max: 4.0
   depth_scale_alpha: 0.3
   depth_scale_min_pixels: 200
   scale_horizon_margin_deg: 5.0
   self_mask_depression_deg: 90.0   # 90: no body mask by angle
+  self_mask_image: ""              # body mask from `panonav mask`; "": none
   mount_check_angle_deg: 3.0  # mount self-check
   mount_check_height_m: 0.0   # 0: off (metric-depth models only)
   mount_check_frames: 10

@@ -17,7 +17,7 @@ endif()
 
 add_library(panonav_daemon STATIC ${panonav_daemon_config} ${panonav_daemon_systemd}
             latency_histogram.cpp perception.cpp pipeline.cpp error_log.cpp daemon_backends.cpp
-            realtime.cpp overlay.cpp replay_frames.cpp)
+            realtime.cpp overlay.cpp replay_frames.cpp self_mask_file.cpp)
 # The daemon's signals, its non-blocking log and the number syntax of its configuration.
 target_sources(panonav_daemon PRIVATE daemon_signals.cpp log_queue.cpp daemon_config_numbers.cpp)
 target_include_directories(panonav_daemon PUBLIC ${PROJECT_SOURCE_DIR}/src
@@ -37,7 +37,7 @@ endif()
 add_executable(panonav_cli main.cpp cli_args.cpp cli_help.cpp command_specs.cpp json_text.cpp
                cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp sectors_report.cpp cmd_eval.cpp cmd_record.cpp
                cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp cmd_inspect.cpp cmd_version.cpp
-               network_input.cpp
+               cmd_mask.cpp network_input.cpp
                fma_peak.cpp int8_peak.cpp)
 # What `panonav --version` reports, on its one source file only (a new version recompiles
 # that file alone). No path and no git state: two builds of one tree print the same.

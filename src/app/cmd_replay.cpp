@@ -23,6 +23,7 @@
 #include "app/overlay.hpp"
 #include "app/perception.hpp"
 #include "app/replay_frames.hpp"
+#include "app/self_mask_file.hpp"
 #include "eval/scene_meta.hpp"
 #include "eval/sector_errors.hpp"
 #include "replay/can_log_bus.hpp"
@@ -266,7 +267,15 @@ int cmd_replay(const Args& args) {
   std::printf("replay: %zu frames from %s, model %s (%dx%d, %d thread(s), %s)\n", frames->size(),
               args.get("frames").c_str(), model_path->c_str(), model->config().input_w,
               model->config().input_h, engine->threads(), engine->isa_name());
-  Replayer replayer(*engine, settings.free_space, sender, out);
+  // The mask image once, at the model's map size: FreeSpace is rebuilt per scene, the body is
+  // not, and a missing mask is the run's error, not every frame's.
+  nav::FreeSpaceOptions base = settings.free_space;
+  std::vector<std::uint8_t> mask;
+  if (Status s = attach_self_mask(base, model->config().input_w, model->config().input_h, &mask);
+      !s) {
+    return fail(s);
+  }
+  Replayer replayer(*engine, base, sender, out);
   // A frame that cannot be processed is named, skipped and counted; the frames after it still
   // run, the stop scan still ends can.log, and the exit status says that frames were skipped.
   std::size_t skipped = 0;

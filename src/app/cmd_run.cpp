@@ -22,6 +22,7 @@
 #include "app/perception.hpp"
 #include "app/pipeline.hpp"
 #include "app/realtime.hpp"
+#include "app/self_mask_file.hpp"
 #include "app/systemd_notify.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
@@ -76,6 +77,10 @@ int cmd_run(const Args& args) {
   auto config = read_daemon_config(args.get("config"));
   if (!config) return fail(config.status());
   if (args.flag("check")) {
+    // The files it names that can be checked without the model: the mask image.
+    if (!config->free_space.self_mask_image.empty()) {
+      if (Status s = check_self_mask_file(config->free_space.self_mask_image); !s) return fail(s);
+    }
     std::printf("%s: configuration OK\n", args.get("config").c_str());
     return 0;
   }

@@ -12,6 +12,7 @@
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
 #include "app/sectors_report.hpp"
+#include "app/self_mask_file.hpp"
 #include "base/file_io.hpp"
 #include "nav/free_space.hpp"
 #include "nav/free_space_config.hpp"
@@ -85,6 +86,8 @@ int cmd_sectors(const Args& args) {
   }
   auto in = load(args.positional()[0], args.positional()[1]);
   if (!in) return fail(in.status());
+  std::vector<std::uint8_t> mask;
+  if (Status s = attach_self_mask(options, in->width, in->height, &mask); !s) return fail(s);
   auto fs = nav::FreeSpace::create(options, in->width, in->height);
   if (!fs) return fail(fs.status());
   const auto w = static_cast<std::size_t>(in->width);

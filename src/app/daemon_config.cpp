@@ -266,14 +266,12 @@ Status parse_free_space_keys(const Section& s, const char* section, nav::FreeSpa
         v = static_cast<double>(i);
         break;
       }
-      case nav::KeyType::kChoice: {
-        int index = 0;
-        PANONAV_RETURN_IF_ERROR(s.choice(k.yaml_name, {"unknown", "nearer"}, &index));
-        v = index;
-        break;
-      }
       case nav::KeyType::kFootprint:
         PANONAV_RETURN_IF_ERROR(parse_footprint(s, o.footprint));
+        continue;
+      case nav::KeyType::kPath:
+        // Empty is the default, no mask image, so the shipped example can list the key.
+        PANONAV_RETURN_IF_ERROR(s.text(k.yaml_name, true, &o.self_mask_image));
         continue;
     }
     // The same check the key file makes (the getters above already enforce it).

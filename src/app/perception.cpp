@@ -2,6 +2,9 @@
 #include "app/perception.hpp"
 
 #include <cstddef>
+#include <vector>
+
+#include "app/self_mask_file.hpp"
 
 namespace panonav::app {
 
@@ -12,8 +15,11 @@ Result<Perception> Perception::create(Engine& engine, const nav::FreeSpaceOption
                             " / ceiling_label " + std::to_string(options.ceiling_label) +
                             " outside the model's " + std::to_string(c.num_classes) + " classes");
   }
-  PANONAV_ASSIGN_OR_RETURN(nav::FreeSpace fs,
-                           nav::FreeSpace::create(options, c.input_w, c.input_h));
+  // The mask image is copied into FreeSpace's tables; its bytes are needed only until then.
+  nav::FreeSpaceOptions o = options;
+  std::vector<std::uint8_t> mask;
+  PANONAV_RETURN_IF_ERROR(attach_self_mask(o, c.input_w, c.input_h, &mask));
+  PANONAV_ASSIGN_OR_RETURN(nav::FreeSpace fs, nav::FreeSpace::create(o, c.input_w, c.input_h));
   return Perception(engine, std::move(fs));
 }
 

@@ -70,7 +70,10 @@ void FloorBoundary::walk(const RayTables& t, vision::LabelView labels, std::uint
         --walking;
         continue;
       }
-      if (t.body[p] == 0 && lrow[u] == floor_label) {
+      // The robot's body neither extends nor ends the run: a bumper seen between the floor at
+      // the nadir and the floor beyond it hides only ground the robot itself stands over.
+      if (t.body[p] != 0) continue;
+      if (lrow[u] == floor_label) {
         top_[c] = v;
         gap_[c] = 0;
         nonflat_[c] = 0;
@@ -83,7 +86,7 @@ void FloorBoundary::walk(const RayTables& t, vision::LabelView labels, std::uint
         const bool valid = d > 0.0f && d < std::numeric_limits<float>::infinity();
         const float z = t.camera_z + d * t.z[p];
         const float tol = flat->tolerance_m + flat->depth_error_fraction * d * -t.z[p];
-        if (t.body[p] != 0 || !valid || std::fabs(z) > tol) nonflat_[c] = 1;
+        if (!valid || std::fabs(z) > tol) nonflat_[c] = 1;
         stop = gap_[c] > flat->bridge_px || (stop && nonflat_[c] != 0);
       }
       if (stop) {

@@ -35,6 +35,10 @@ Result<FreeSpace> FreeSpace::create(const FreeSpaceOptions& options, int width, 
                             size_text(options.self_mask.width, options.self_mask.height) +
                             ", the maps are " + size_text(width, height));
   }
+  if (!options.self_mask_image.empty() && options.self_mask.data == nullptr) {
+    return invalid_argument("free space: self_mask_image '" + options.self_mask_image +
+                            "' is set but not loaded into self_mask (FreeSpace reads no files)");
+  }
   FreeSpace fs;
   fs.options_ = options;
   fs.options_.self_mask = {};
@@ -181,7 +185,7 @@ Status FreeSpace::compute(vision::DepthView depth, vision::LabelView labels, Sec
   FusionRules rules;
   rules.max_range_m = o.max_range_m;
   rules.disagreement_ratio = o.disagreement_ratio;
-  rules.disagree_nearer = o.disagree_nearer;
+  rules.unknown_ratio = o.unknown_ratio;
   rules.min_valid_pixels = o.min_valid_pixels;
   rules.min_obstacle_pixels = o.min_obstacle_pixels;
   rules.min_floor_pixels = o.min_floor_pixels;

@@ -58,6 +58,14 @@ Status apply(FreeSpaceOptions& o, std::string_view key, std::string_view value,
     set_free_space_key(*k, v, o);
     return Status::ok();
   }
+  if (k->type == KeyType::kPath) {
+    // The rest of the line, trimmed: a file name may hold spaces, not a '#' (a comment).
+    if (value.empty()) {
+      return invalid_argument(where + ": '" + std::string(key) + "' needs a file name");
+    }
+    o.self_mask_image = std::string(value);
+    return Status::ok();
+  }
   if (key == "footprint") {
     // Vertices as "x,y" pairs separated by spaces.
     Footprint f;
@@ -77,14 +85,6 @@ Status apply(FreeSpaceOptions& o, std::string_view key, std::string_view value,
       ++f.count;
     }
     o.footprint = f;
-    return Status::ok();
-  }
-  if (key == "on_disagreement") {
-    if (value != "unknown" && value != "nearer") {
-      return invalid_argument(where + ": 'on_disagreement' needs 'unknown' or 'nearer', got '" +
-                              std::string(value) + "'");
-    }
-    o.disagree_nearer = value == "nearer";
     return Status::ok();
   }
   return invalid_argument(where + ": key '" + std::string(key) + "' has no reader");

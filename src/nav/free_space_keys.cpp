@@ -80,8 +80,8 @@ constexpr FreeSpaceKey kKeys[] = {
         false, "20", "percentile of the sector's boundary ranges"),
     num("disagreement_ratio", "sectors", "disagreement_ratio", &O::disagreement_ratio, 1, 1, 10,
         true, "2", "boundary and depth ranges further apart disagree"),
-    {"on_disagreement", "sectors", "on_disagreement", KeyType::kChoice, nullptr, nullptr, nullptr,
-     1.0, 0.0, 1.0, false, "nearer", "unknown (0) or nearer (1)"},
+    num("unknown_ratio", "sectors", "unknown_ratio", &O::unknown_ratio, 1, 1, 100, true, "3",
+        "disagreeing ranges further apart: unknown, not the nearer"),
     num("depth_scale_min", "sectors", "depth_scale_min", &O::depth_scale_min, 1, 0, 1, true, "0.5",
         "lower bound of the depth scale fit"),
     num("depth_scale_max", "sectors", "depth_scale_max", &O::depth_scale_max, 1, 1, 100, false, "2",
@@ -96,6 +96,8 @@ constexpr FreeSpaceKey kKeys[] = {
     num("self_mask_depression_deg", "sectors", "self_mask_depression_deg",
         &O::self_mask_depression_rad, kDeg, 0, 90, true, "60",
         "rays further below the horizon are the body, degrees"),
+    {"self_mask_image", "sectors", "self_mask_image", KeyType::kPath, nullptr, nullptr, nullptr,
+     1.0, 0.0, 0.0, false, "body.png", "mask image of the robot's body (panonav mask)"},
     num("mount_check_angle_deg", "sectors", "mount_check_angle_deg", &O::mount_check_angle_rad,
         kDeg, 0, 57, true, "5", "implied roll or pitch further off disagrees, degrees"),
     num("mount_check_height", "sectors", "mount_check_height_m", &O::mount_check_height_m, 1, 0, 10,
@@ -148,11 +150,9 @@ void set_free_space_key(const FreeSpaceKey& key, double value, FreeSpaceOptions&
     case KeyType::kLabel:
       options.*(key.label) = static_cast<std::uint8_t>(value);
       break;
-    case KeyType::kChoice:
-      options.disagree_nearer = value != 0.0;
-      break;
     case KeyType::kFootprint:
-      break;  // a list, not a value: each reader fills options.footprint itself
+    case KeyType::kPath:
+      break;  // not a number: each reader fills options.footprint / self_mask_image itself
   }
 }
 
@@ -164,10 +164,10 @@ double free_space_key_value(const FreeSpaceKey& key, const FreeSpaceOptions& opt
       return options.*(key.integer);
     case KeyType::kLabel:
       return options.*(key.label);
-    case KeyType::kChoice:
-      return options.disagree_nearer ? 1.0 : 0.0;
     case KeyType::kFootprint:
       return options.footprint.count;
+    case KeyType::kPath:
+      return static_cast<double>(options.self_mask_image.size());
   }
   return 0.0;
 }

@@ -20,8 +20,8 @@ enum class KeyType : std::uint8_t {
   kNumber,     // finite decimal, in the file's unit (scale converts to the field's)
   kInteger,    // int field
   kLabel,      // class id, a uint8 field
-  kChoice,     // on_disagreement: "unknown" | "nearer" (disagree_nearer)
   kFootprint,  // a vertex list; each reader has its own syntax for lists
+  kPath,       // a file name (self_mask_image); each reader takes its text as it is
 };
 
 struct FreeSpaceKey {

@@ -23,6 +23,7 @@ bool finite_all(const FreeSpaceOptions& o) {
                      o.percentile,
                      o.boundary_percentile,
                      o.disagreement_ratio,
+                     o.unknown_ratio,
                      o.depth_scale_min,
                      o.depth_scale_max,
                      o.depth_scale_alpha,
@@ -74,6 +75,9 @@ Status validate(const FreeSpaceOptions& o) {
   }
   if (o.disagreement_ratio <= 1.0f || o.disagreement_ratio > 10.0f) {
     return invalid_argument("disagreement_ratio must be in (1, 10]");
+  }
+  if (o.unknown_ratio < o.disagreement_ratio || o.unknown_ratio > 100.0f) {
+    return invalid_argument("unknown_ratio must be in disagreement_ratio..100");
   }
   if (!(o.depth_scale_min > 0.0f && o.depth_scale_min <= 1.0f && o.depth_scale_max >= 1.0f &&
         o.depth_scale_max <= 100.0f)) {

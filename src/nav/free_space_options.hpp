@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "panonav/status.hpp"
 #include "vision/image.hpp"
@@ -62,9 +63,10 @@ struct FreeSpaceOptions {
   int boundary_bridge_px = 12;
   float boundary_percentile = 10.0f;  // 0..50, over the sector's columns' boundary ranges
   // Both supported and boundary / depth obstacle ranges further apart than this factor: they
-  // disagree, and the sector is unknown, or with disagree_nearer the nearer of the two.
+  // disagree: the sector is an obstacle at the nearer of the two, or unknown when they are
+  // more than unknown_ratio apart (>= disagreement_ratio; equal: every disagreement unknown).
   float disagreement_ratio = 1.5f;
-  bool disagree_nearer = false;
+  float unknown_ratio = 4.0f;
 
   // --- Depth scale from the floor ---
   // The per-frame scale fit is clamped to [min, max]; min = max = 1 turns the fit off.
@@ -81,6 +83,10 @@ struct FreeSpaceOptions {
   // An 8-bit image at the map size, non-zero = body; copied at create(), so the bytes need only
   // live until then. Empty (data == nullptr): no mask image.
   vision::GrayView self_mask{};
+  // A mask image file (config key self_mask_image), as given (relative to the working
+  // directory). FreeSpace reads no files: the program loads it into self_mask
+  // (app/self_mask_file.hpp), and create() refuses a path set without the image loaded.
+  std::string self_mask_image;
   // Pixels whose ray points more than this below the horizon are body; pi/2: off.
   float self_mask_depression_rad = 1.5707964f;
 

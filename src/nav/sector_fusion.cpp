@@ -62,9 +62,13 @@ FusedSector fuse_sector(const BoundaryEvidence& b, const DepthEvidence& d, const
   }
   const float ratio = range / last;
   if (ratio > r.disagreement_ratio || ratio < 1.0f / r.disagreement_ratio) {
-    f.source = SectorSource::kDisagree;  // one of them is wrong, and nothing says which
-    // The nearer of the two is never an overrun of either; still an obstacle, not free.
-    if (r.disagree_nearer) f.sector = {std::min(range, b.last_m), SectorState::kObstacle};
+    // One of them is wrong. Each is support for an obstacle on its own, and the nearer is never
+    // an overrun of either: depth nearer is mostly something over visible floor (a table top),
+    // the boundary nearer mostly depth smearing a small object into the wall behind it. Far
+    // apart, one input has failed outright and nothing says which: unknown, never free.
+    f.source = SectorSource::kDisagree;
+    const bool strong = ratio > r.unknown_ratio || ratio < 1.0f / r.unknown_ratio;
+    if (!strong) f.sector = {std::min(range, b.last_m), SectorState::kObstacle};
     return f;
   }
   // The obstacle's foot lies between the last floor pixel and the next one up; depth is the

@@ -16,7 +16,7 @@ enum class SectorSource : std::uint8_t {
   kBoundary = 1,    // the floor boundary alone (free, or an obstacle depth does not see)
   kDepth = 2,       // the scaled depth alone (no boundary, or it contradicts a free boundary)
   kBoth = 3,        // boundary and depth agree on an obstacle
-  kDisagree = 4,    // boundary and depth obstacle ranges too far apart: unknown
+  kDisagree = 4,    // boundary and depth obstacle ranges too far apart: the nearer, or unknown
 };
 
 // "none", "boundary", "depth", "both", "disagree".
@@ -42,7 +42,9 @@ struct DepthEvidence {
 struct FusionRules {
   float max_range_m = 10.0f;
   float disagreement_ratio = 1.5f;
-  bool disagree_nearer = false;  // on disagreement report the nearer range, not unknown
+  // Disagreeing ranges up to this factor apart give the nearer as an obstacle; further apart,
+  // unknown. Equal to disagreement_ratio: every disagreement is unknown.
+  float unknown_ratio = 4.0f;
   int min_valid_pixels = 20;
   int min_obstacle_pixels = 3;
   int min_floor_pixels = 3;

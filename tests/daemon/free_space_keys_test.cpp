@@ -40,6 +40,7 @@ std::vector<double> all_values(const nav::FreeSpaceOptions& o) {
     v.push_back(o.footprint.xy[static_cast<std::size_t>(i)][0]);
     v.push_back(o.footprint.xy[static_cast<std::size_t>(i)][1]);
   }
+  for (char c : o.self_mask_image) v.push_back(c);
   return v;
 }
 
@@ -96,11 +97,11 @@ TEST(FreeSpaceKeys, OutOfRangeValuesAreRefusedByBothNamingTheKey) {
         if (k.lo_open) bad.push_back(fmt(k.lo));
         if (k.type != nav::KeyType::kNumber) bad.push_back(fmt(k.lo) + ".5");
         break;
-      case nav::KeyType::kChoice:
-        bad = {"free"};
-        break;
       case nav::KeyType::kFootprint:
         bad = {"x"};
+        break;
+      case nav::KeyType::kPath:
+        bad = {""};  // no file name
         break;
     }
     for (const std::string& v : bad) {

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <thread>
 
 #include "daemon/pipeline_fixture.hpp"
@@ -147,8 +148,14 @@ TEST_F(PipelineTest, PerfectModelScansMatchTheScenesExactSectors) {
       }
       if (t.state == panonav::SectorState::kObstacle &&
           g.state == panonav::SectorState::kObstacle) {
-        EXPECT_GE(g.range_m, t.range_m - 0.005f - 0.001f - 1e-4f)
-            << "scene " << i << " sector " << k;
+        // Where depth and the floor boundary disagree the nearer is sent, and the boundary's
+        // last floor pixel lies up to one pixel row (pi / H of elevation) short of the
+        // obstacle's foot.
+        const double h = oracle.truth_[static_cast<std::size_t>(i)].camera_height_m;
+        const double foot = std::atan2(h, static_cast<double>(t.range_m));
+        const double last_row = h / std::tan(foot + std::numbers::pi / kSceneH);
+        const double lowest = std::min<double>(t.range_m, last_row) - 0.005 - 0.001 - 1e-4;
+        EXPECT_GE(g.range_m, lowest) << "scene " << i << " sector " << k;
       }
     }
     ASSERT_TRUE(

@@ -13,4 +13,10 @@ if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
   target_include_directories(sectors_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
   target_compile_definitions(sectors_cli_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
   add_dependencies(sectors_cli_test panonav_cli)
+  panonav_add_test(sectors_mask_cli_test sectors_mask_cli_test.cpp LINK panonav_replay
+                   panonav_vision panonav_model panonav_base)
+  target_include_directories(sectors_mask_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
+  target_compile_definitions(sectors_mask_cli_test
+                             PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
+  add_dependencies(sectors_mask_cli_test panonav_cli)
 endif()

@@ -98,7 +98,7 @@ TEST(FreeSpaceConfig, ReadsTheBoundaryScaleMaskAndMountKeys) {
       "mount_check_angle_deg = 5\n"
       "mount_check_height = 0.15\n"
       "mount_check_frames = 30\n"
-      "on_disagreement = nearer\n";
+      "unknown_ratio = 3\n";
   auto o = nav::parse_free_space_config(text, "n.conf");
   ASSERT_TRUE(o.is_ok()) << o.status().to_string();
   const double rad = std::numbers::pi / 180;
@@ -115,9 +115,11 @@ TEST(FreeSpaceConfig, ReadsTheBoundaryScaleMaskAndMountKeys) {
   EXPECT_NEAR(o->mount_check_angle_rad, 5 * rad, 1e-6);
   EXPECT_FLOAT_EQ(o->mount_check_height_m, 0.15f);
   EXPECT_EQ(o->mount_check_frames, 30);
-  EXPECT_TRUE(o->disagree_nearer);
-  EXPECT_FALSE(nav::FreeSpaceOptions{}.disagree_nearer);
-  expect_error("on_disagreement = free\n", "'on_disagreement' needs 'unknown' or 'nearer'");
+  EXPECT_FLOAT_EQ(o->unknown_ratio, 3.0f);
+  EXPECT_FLOAT_EQ(nav::FreeSpaceOptions{}.unknown_ratio, 4.0f);
+  // Below the disagreement ratio there would be disagreements that are neither.
+  expect_error("unknown_ratio = 1.2\n", "unknown_ratio must be in disagreement_ratio..100");
+  EXPECT_TRUE(nav::parse_free_space_config("unknown_ratio = 1.5\n", "u.conf").is_ok());
 
   expect_error("boundary_bridge = 1\n", "boundary_bridge in boundary_gap..256");
   expect_error("disagreement_ratio = 1\n", "'disagreement_ratio' needs a number above 1..10");

@@ -137,14 +137,20 @@ TEST(FreeSpaceBoundary, MislabelledFloorPatchIsNoPhantomObstacle) {
   EXPECT_EQ(scan.sectors[0].state, SectorState::kObstacle);
   EXPECT_NEAR(scan.sectors[0].range_m, 3.0, 1e-3);
   EXPECT_GT(fs.diagnostics().boundary_m[0], 2.5f);
-  // Labels alone (no flat bridging) stop at the patch: the floor then ends at 1 m, far short of
-  // the wall depth sees, and the sector is unknown rather than a phantom obstacle at 1 m.
+  // Labels alone (no flat bridging) stop at the patch: the floor then ends at 1 m, 3 times
+  // short of the wall depth sees. They disagree: the nearer, 1 m, is sent (never free), or
+  // with every disagreement unknown (unknown_ratio = disagreement_ratio), unknown.
   o.boundary_bridge_px = o.boundary_gap_px;
   nav::FreeSpace labels_only = make_free_space(o);
   const SectorScan cut = run_frame(labels_only, m);
-  EXPECT_EQ(cut.sectors[0].state, SectorState::kUnknown);
+  EXPECT_EQ(cut.sectors[0].state, SectorState::kObstacle);
+  EXPECT_NEAR(cut.sectors[0].range_m, 1.0, 0.05);
   EXPECT_EQ(labels_only.diagnostics().source[0], nav::SectorSource::kDisagree);
   EXPECT_LT(labels_only.diagnostics().boundary_m[0], 1.1f);
+  o.unknown_ratio = o.disagreement_ratio;
+  nav::FreeSpace strict = make_free_space(o);
+  EXPECT_EQ(run_frame(strict, m).sectors[0].state, SectorState::kUnknown);
+  EXPECT_EQ(strict.diagnostics().source[0], nav::SectorSource::kDisagree);
 }
 
 TEST(FreeSpaceBoundary, IsolatedMislabelledPixelsAreCrossed) {

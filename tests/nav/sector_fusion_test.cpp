@@ -74,18 +74,26 @@ TEST(SectorFusion, RuleTable) {
   leg.nearest_m = 2.1f;
   expect(fuse_sector(ends(2, 2.2f), leg, r), SectorState::kObstacle, 2.1f, SectorSource::kBoth);
   leg.nearest_m = 3.2f;
-  expect(fuse_sector(ends(2, 2.2f), leg, r), SectorState::kUnknown, 0, SectorSource::kDisagree);
-  // 9. Both, beyond the ratio either way: unknown.
-  expect(fuse_sector(ends(2, 2.2f), depth(9, 3.1f), r), SectorState::kUnknown, 0,
+  expect(fuse_sector(ends(2, 2.2f), leg, r), SectorState::kObstacle, 2, SectorSource::kDisagree);
+  // 9. Both, beyond the disagreement ratio either way, within the unknown ratio (4): the
+  // nearer of the two, an obstacle, never free.
+  expect(fuse_sector(ends(2, 2.2f), depth(9, 3.1f), r), SectorState::kObstacle, 2,
          SectorSource::kDisagree);
-  expect(fuse_sector(ends(2, 2.2f), depth(9, 1.3f), r), SectorState::kUnknown, 0,
+  expect(fuse_sector(ends(2, 2.2f), depth(9, 1.3f), r), SectorState::kObstacle, 1.3f,
          SectorSource::kDisagree);
-  // With on_disagreement = nearer: the nearer of the two, an obstacle, still never free.
-  nav::FusionRules nearer = r;
-  nearer.disagree_nearer = true;
-  expect(fuse_sector(ends(2, 2.2f), depth(9, 3.1f), nearer), SectorState::kObstacle, 2,
+  expect(fuse_sector(ends(2, 2.2f), depth(9, 7.9f), r), SectorState::kObstacle, 2,
          SectorSource::kDisagree);
-  expect(fuse_sector(ends(2, 2.2f), depth(9, 1.3f), nearer), SectorState::kObstacle, 1.3f,
+  // 10. Further apart than the unknown ratio either way: one input failed outright, unknown.
+  expect(fuse_sector(ends(2, 2.2f), depth(9, 8.1f), r), SectorState::kUnknown, 0,
+         SectorSource::kDisagree);
+  expect(fuse_sector(ends(2, 2.2f), depth(9, 0.49f), r), SectorState::kUnknown, 0,
+         SectorSource::kDisagree);
+  // unknown_ratio = disagreement_ratio: every disagreement is unknown.
+  nav::FusionRules strict = r;
+  strict.unknown_ratio = strict.disagreement_ratio;
+  expect(fuse_sector(ends(2, 2.2f), depth(9, 3.1f), strict), SectorState::kUnknown, 0,
+         SectorSource::kDisagree);
+  expect(fuse_sector(ends(2, 2.2f), depth(9, 1.3f), strict), SectorState::kUnknown, 0,
          SectorSource::kDisagree);
   EXPECT_STREQ(nav::sector_source_name(SectorSource::kDisagree), "disagree");
 }
