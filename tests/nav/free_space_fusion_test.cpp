@@ -201,7 +201,10 @@ TEST(FreeSpaceBoundary, DoorwayReadsFartherThanTheWall) {
   EXPECT_NEAR(scan.sectors[36].range_m, 3.0, 0.01);
 }
 
-TEST(FreeSpaceFusion, DisagreementIsUnknownNeverFree) {
+TEST(FreeSpaceFusion, StrongDisagreementIsUnknownNeverFree) {
+  // Depth 0.4 or 2.5 times the truth in a few columns puts their floor off the plane, so depth
+  // sees obstacles 2 to 10 cm away where the floor boundary ends at the wall, 3 m: far beyond
+  // unknown_ratio, one input has failed outright.
   const Maps exact = render(testing::uneven_room(), Pose{}, kW, kH);
   for (float f : {0.4f, 2.5f}) {
     // The columns within +-10 degrees of forward: depth f times the truth, labels exact.
