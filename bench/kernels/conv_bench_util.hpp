@@ -9,7 +9,7 @@
 #include <functional>
 #include <string>
 
-#include "kernels/conv2d.hpp"
+#include "kernels/f32_conv2d.hpp"
 
 namespace panonav::bench {
 

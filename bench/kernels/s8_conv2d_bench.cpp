@@ -18,9 +18,9 @@
 #include "base/aligned_buffer.hpp"
 #include "base/thread_pool.hpp"
 #include "conv_bench_util.hpp"
-#include "kernels/conv2d.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/f32_conv2d.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 #include "kernels/s8_conv2d_packed.hpp"
 #include "kernels/s8_requant.hpp"
 

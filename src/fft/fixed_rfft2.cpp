@@ -7,28 +7,29 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <new>
 #include <string>
 #include <utility>
 
+#include "fft/rfft2_blocks.hpp"
 #include "fft/span_carver.hpp"
+#include "kernels/dispatch.hpp"
 
 namespace panonav::fft {
 namespace {
 
 using detail::fixed_round_shift;
+using detail::kLaneBudget;
+using detail::pixel;
 using detail::SpanCarver;
 
-constexpr int kLaneBudget = 64;
+constexpr const char* kPlanName = "fixed rfft2";
 
-// Integer arithmetic gives the same bits on every ISA, so the butterflies are compiled for
-// AVX-512 and AVX2 too and the loader picks one (GCC function multiversioning).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define PANONAV_FIXED_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define PANONAV_FIXED_CLONES
+// Integer arithmetic gives the same bits on every ISA, so the butterflies and the real/complex
+// split are also compiled for AVX2 and for AVX-512 (with DQ's 64-bit multiply, which
+// kernels::Isa::kAvx512 includes), and init() picks a build with the process's kernels::Isa,
+// so that PANONAV_ISA decides here as it does for the kernels.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define PANONAV_FIXED_X86_VARIANTS 1
 #endif
 constexpr int kMaxStages = 16;
 constexpr int kTw = FixedRfft2Plan::kTwiddleBits;
@@ -49,6 +50,26 @@ struct Fft {
   Stage stages[kMaxStages];
 };
 
+struct Split {
+  std::int32_t* re;
+  std::int32_t* im;
+};
+
+// The forward and inverse stage loops of one ISA's build (see the end of the stage code).
+using SplitFn = void (*)(int, const std::int32_t*, const std::int32_t*, const std::int32_t*,
+                         const std::int32_t*, std::int64_t, std::int64_t, std::int32_t*,
+                         std::int32_t*);
+struct FftRunners {
+  Split (*forward)(const Fft&, std::size_t, Split, Split) = nullptr;
+  Split (*inverse)(const Fft&, std::size_t, Split, Split) = nullptr;
+  SplitFn split_forward = nullptr;
+  SplitFn split_inverse = nullptr;
+};
+
+FftRunners runners_for(kernels::Isa isa);
+
+using Scratch = detail::SplitScratch<Split>;
+
 struct PlanState {
   int h = 0;
   int w = 0;
@@ -57,12 +78,8 @@ struct PlanState {
   Fft col;
   Fft row;
   const std::int32_t* split_re = nullptr;  // W/2 + 1 roots exp(-2 pi i k / W)
+  FftRunners run{};
   const std::int32_t* split_im = nullptr;
-};
-
-struct Split {
-  std::int32_t* re;
-  std::int32_t* im;
 };
 
 bool is_pow2(int n) {
@@ -102,52 +119,13 @@ bool build_fft(int n, SpanCarver& carver, Fft& fft) {
 }
 
 PlanState* lay_out(int h, int w, SpanCarver& carver) {
-  PlanState* placed = carver.take<PlanState>(1);
-  PlanState measured;
-  PlanState& st = placed != nullptr ? *new (placed) PlanState{} : measured;
-  st.h = h;
-  st.w = w;
-  st.half = w / 2;
-  st.f = FixedRfft2Plan::frac_bits_for(h, w);
-  if (!build_fft(h, carver, st.col)) return nullptr;
-  if (!build_fft(st.half, carver, st.row)) return nullptr;
-  const std::size_t bins = static_cast<std::size_t>(st.half) + 1;
-  std::int32_t* re = carver.take<std::int32_t>(bins);
-  std::int32_t* im = carver.take<std::int32_t>(bins);
-  if (carver.measuring() || carver.overflowed()) return nullptr;
-  for (std::size_t k = 0; k < bins; ++k) {
-    detail::fixed_unit_root(static_cast<std::int64_t>(k), w, re[k], im[k]);
+  PlanState* st = detail::lay_out_plan<PlanState, std::int32_t>(h, w, carver, build_fft,
+                                                                detail::fixed_unit_root);
+  if (st != nullptr) {
+    st->f = FixedRfft2Plan::frac_bits_for(h, w);
+    st->run = runners_for(kernels::selected_isa_or_scalar());
   }
-  st.split_re = re;
-  st.split_im = im;
-  return placed;
-}
-
-std::size_t lanes_bound(int channels, int count) {
-  return static_cast<std::size_t>(
-      std::min<long long>(kLaneBudget, static_cast<long long>(channels) * count));
-}
-
-struct Scratch {
-  Split a;
-  Split b;
-};
-
-Scratch carve_scratch(SpanCarver& carver, int h, int w, int channels) {
-  const int half = w / 2;
-  const std::size_t n = std::max(static_cast<std::size_t>(h) * lanes_bound(channels, half + 1),
-                                 static_cast<std::size_t>(half) * lanes_bound(channels, h));
-  Scratch s;
-  s.a.re = carver.take<std::int32_t>(n);
-  s.a.im = carver.take<std::int32_t>(n);
-  s.b.re = carver.take<std::int32_t>(n);
-  s.b.im = carver.take<std::int32_t>(n);
-  return s;
-}
-
-[[noreturn]] void fail(const char* what) {
-  std::fprintf(stderr, "panonav fixed rfft2: %s\n", what);
-  std::abort();
+  return st;
 }
 
 // One Stockham DIF stage: y[(p r + t) stride + s] = round(tw(p t) * sum_j x[(j m + p) stride
@@ -175,11 +153,11 @@ inline void leg(std::int64_t vr, std::int64_t vi, std::int64_t wr, std::int64_t 
 }
 
 template <bool kInverse, bool kTwiddle>
-PANONAV_FIXED_CLONES void radix2(std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,
-                                 const std::int32_t* __restrict xi, std::int32_t* __restrict y0r,
-                                 std::int32_t* __restrict y0i, std::int32_t* __restrict y1r,
-                                 std::int32_t* __restrict y1i, std::int64_t wr, std::int64_t wi,
-                                 int shift) {
+inline __attribute__((always_inline)) void radix2_body(
+    std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,
+    const std::int32_t* __restrict xi, std::int32_t* __restrict y0r, std::int32_t* __restrict y0i,
+    std::int32_t* __restrict y1r, std::int32_t* __restrict y1i, std::int64_t wr, std::int64_t wi,
+    int shift) {
   for (std::size_t i = 0; i < sl; ++i) {
     const std::int64_t ar = xr[i], ai = xi[i], br = xr[i + ms], bi = xi[i + ms];
     leg<kInverse, false>(ar + br, ai + bi, 0, 0, shift, 1, y0r[i], y0i[i]);
@@ -188,13 +166,12 @@ PANONAV_FIXED_CLONES void radix2(std::size_t sl, std::size_t ms, const std::int3
 }
 
 template <bool kInverse, bool kTwiddle>
-PANONAV_FIXED_CLONES void radix4(std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,
-                                 const std::int32_t* __restrict xi, std::int32_t* __restrict y0r,
-                                 std::int32_t* __restrict y0i, std::int32_t* __restrict y1r,
-                                 std::int32_t* __restrict y1i, std::int32_t* __restrict y2r,
-                                 std::int32_t* __restrict y2i, std::int32_t* __restrict y3r,
-                                 std::int32_t* __restrict y3i, const std::int64_t* wr,
-                                 const std::int64_t* wi, int shift) {
+inline __attribute__((always_inline)) void radix4_body(
+    std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,
+    const std::int32_t* __restrict xi, std::int32_t* __restrict y0r, std::int32_t* __restrict y0i,
+    std::int32_t* __restrict y1r, std::int32_t* __restrict y1i, std::int32_t* __restrict y2r,
+    std::int32_t* __restrict y2i, std::int32_t* __restrict y3r, std::int32_t* __restrict y3i,
+    const std::int64_t* wr, const std::int64_t* wi, int shift) {
   const std::int64_t w1r = wr[1], w1i = wi[1], w2r = wr[2], w2i = wi[2], w3r = wr[3], w3i = wi[3];
   for (std::size_t i = 0; i < sl; ++i) {
     const std::int64_t a0r = xr[i], a0i = xi[i];
@@ -217,7 +194,76 @@ PANONAV_FIXED_CLONES void radix4(std::size_t sl, std::size_t ms, const std::int3
   }
 }
 
+// The real/complex split of one bin for n lanes. Forward, from bins k (a) and W/2 - k (b) of the
+// half-length transform: Y = round((E * 2^30 + w O) / 2^31), E and O their even and odd parts.
+// Inverse, from bins k (a) and W/2 - k (b) of a packed row: Z = (X[k] + conj X[W/2-k] +
+// i conj(w) (X[k] - conj X[W/2-k])) / 2, into the lanes y of the row FFT.
 template <bool kInverse>
+inline __attribute__((always_inline)) void split_body(
+    int n, const std::int32_t* __restrict ar, const std::int32_t* __restrict ai,
+    const std::int32_t* __restrict br, const std::int32_t* __restrict bi, std::int64_t wr,
+    std::int64_t wi, std::int32_t* __restrict yr, std::int32_t* __restrict yi) {
+  constexpr std::int64_t kOne = std::int64_t{1} << kTw;
+  for (int c = 0; c < n; ++c) {
+    if constexpr (kInverse) {
+      const std::int64_t sr = std::int64_t{ar[c]} + br[c];
+      const std::int64_t si = std::int64_t{ai[c]} - bi[c];
+      const std::int64_t dr = std::int64_t{ar[c]} - br[c];
+      const std::int64_t di = std::int64_t{ai[c]} + bi[c];
+      const std::int64_t tr = dr * wr + di * wi;
+      const std::int64_t ti = di * wr - dr * wi;
+      yr[c] = static_cast<std::int32_t>(fixed_round_shift(sr * kOne - ti, kTw + 1));
+      yi[c] = static_cast<std::int32_t>(fixed_round_shift(si * kOne + tr, kTw + 1));
+    } else {
+      const std::int64_t er = std::int64_t{ar[c]} + br[c], ei = std::int64_t{ai[c]} - bi[c];
+      const std::int64_t orr = std::int64_t{ai[c]} + bi[c], od = std::int64_t{br[c]} - ar[c];
+      yr[c] = static_cast<std::int32_t>(fixed_round_shift(er * kOne + wr * orr - wi * od, kTw + 1));
+      yi[c] = static_cast<std::int32_t>(fixed_round_shift(ei * kOne + wr * od + wi * orr, kTw + 1));
+    }
+  }
+}
+
+// One build of the butterflies and the split per instruction set. Each is an out-of-line
+// function of its own with the body above inlined into it: its restrict-qualified legs let the
+// loops vectorise, which they do not inlined into callers whose legs share one base pointer.
+#define PANONAV_FIXED_BUTTERFLIES(Name, attributes)                                                \
+  struct Name {                                                                                    \
+    template <bool kInverse, bool kTwiddle>                                                        \
+    attributes __attribute__((noinline)) static void radix2(                                       \
+        std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,                         \
+        const std::int32_t* __restrict xi, std::int32_t* __restrict y0r,                           \
+        std::int32_t* __restrict y0i, std::int32_t* __restrict y1r, std::int32_t* __restrict y1i,  \
+        std::int64_t wr, std::int64_t wi, int shift) {                                             \
+      radix2_body<kInverse, kTwiddle>(sl, ms, xr, xi, y0r, y0i, y1r, y1i, wr, wi, shift);          \
+    }                                                                                              \
+    template <bool kInverse, bool kTwiddle>                                                        \
+    attributes __attribute__((noinline)) static void radix4(                                       \
+        std::size_t sl, std::size_t ms, const std::int32_t* __restrict xr,                         \
+        const std::int32_t* __restrict xi, std::int32_t* __restrict y0r,                           \
+        std::int32_t* __restrict y0i, std::int32_t* __restrict y1r, std::int32_t* __restrict y1i,  \
+        std::int32_t* __restrict y2r, std::int32_t* __restrict y2i, std::int32_t* __restrict y3r,  \
+        std::int32_t* __restrict y3i, const std::int64_t* wr, const std::int64_t* wi, int shift) { \
+      radix4_body<kInverse, kTwiddle>(sl, ms, xr, xi, y0r, y0i, y1r, y1i, y2r, y2i, y3r, y3i, wr,  \
+                                      wi, shift);                                                  \
+    }                                                                                              \
+    template <bool kInverse>                                                                       \
+    attributes __attribute__((noinline)) static void split(                                        \
+        int n, const std::int32_t* __restrict ar, const std::int32_t* __restrict ai,               \
+        const std::int32_t* __restrict br, const std::int32_t* __restrict bi, std::int64_t wr,     \
+        std::int64_t wi, std::int32_t* __restrict yr, std::int32_t* __restrict yi) {               \
+      split_body<kInverse>(n, ar, ai, br, bi, wr, wi, yr, yi);                                     \
+    }                                                                                              \
+  };
+
+PANONAV_FIXED_BUTTERFLIES(PortableButterflies, )
+#if defined(PANONAV_FIXED_X86_VARIANTS)
+PANONAV_FIXED_BUTTERFLIES(Avx2Butterflies, __attribute__((target("avx2"))))
+PANONAV_FIXED_BUTTERFLIES(Avx512Butterflies,
+                          __attribute__((target("avx512f,avx512bw,avx512vl,avx512dq,avx2"))))
+#endif
+#undef PANONAV_FIXED_BUTTERFLIES
+
+template <bool kInverse, class B>
 void run_stage(const Stage& st, std::size_t lanes, Split x, Split y) {
   const std::size_t sl = static_cast<std::size_t>(st.stride) * lanes;
   const std::size_t ms = static_cast<std::size_t>(st.m) * sl;
@@ -238,35 +284,44 @@ void run_stage(const Stage& st, std::size_t lanes, Split x, Split y) {
     }
     if (st.radix == 2) {
       if (p == 0) {
-        radix2<kInverse, false>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, 0, 0, shift);
+        B::template radix2<kInverse, false>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, 0, 0, shift);
       } else {
-        radix2<kInverse, true>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, wr[1], wi[1], shift);
+        B::template radix2<kInverse, true>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, wr[1], wi[1],
+                                           shift);
       }
       continue;
     }
     if (p == 0) {
-      radix4<kInverse, false>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, yr + 2 * sl, yi + 2 * sl,
-                              yr + 3 * sl, yi + 3 * sl, wr, wi, shift);
+      B::template radix4<kInverse, false>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, yr + 2 * sl,
+                                          yi + 2 * sl, yr + 3 * sl, yi + 3 * sl, wr, wi, shift);
     } else {
-      radix4<kInverse, true>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, yr + 2 * sl, yi + 2 * sl,
-                             yr + 3 * sl, yi + 3 * sl, wr, wi, shift);
+      B::template radix4<kInverse, true>(sl, ms, xr, xi, yr, yi, yr + sl, yi + sl, yr + 2 * sl,
+                                         yi + 2 * sl, yr + 3 * sl, yi + 3 * sl, wr, wi, shift);
     }
   }
 }
 
-template <bool kInverse>
+template <bool kInverse, class B>
 Split run_fft(const Fft& fft, std::size_t lanes, Split a, Split b) {
   for (int s = 0; s < fft.num_stages; ++s) {
-    run_stage<kInverse>(fft.stages[s], lanes, a, b);
+    run_stage<kInverse, B>(fft.stages[s], lanes, a, b);
     std::swap(a, b);
   }
   return a;
 }
 
-inline std::size_t pixel(int y, int x, int width, std::size_t stride) {
-  return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-          static_cast<std::size_t>(x)) *
-         stride;
+template <class B>
+FftRunners runners() {
+  return {run_fft<false, B>, run_fft<true, B>, B::template split<false>, B::template split<true>};
+}
+
+FftRunners runners_for(kernels::Isa isa) {
+#if defined(PANONAV_FIXED_X86_VARIANTS)
+  if (isa == kernels::Isa::kAvx512) return runners<Avx512Butterflies>();
+  if (isa == kernels::Isa::kAvx2) return runners<Avx2Butterflies>();
+#endif
+  (void)isa;
+  return runners<PortableButterflies>();
 }
 
 void forward_rows(const PlanState& st, const std::int8_t* in, std::size_t ips, std::int32_t zp,
@@ -289,7 +344,7 @@ void forward_rows(const PlanState& st, const std::int8_t* in, std::size_t ips, s
         }
       }
     }
-    const Split z = run_fft<false>(st.row, lanes, s.a, s.b);
+    const Split z = st.run.forward(st.row, lanes, s.a, s.b);
     for (int k = 0; k < bins; ++k) {
       const std::size_t ka = static_cast<std::size_t>(k % half) * lanes;
       const std::size_t kb = static_cast<std::size_t>((half - k) % half) * lanes;
@@ -299,64 +354,21 @@ void forward_rows(const PlanState& st, const std::int8_t* in, std::size_t ips, s
         const std::size_t l0 = static_cast<std::size_t>(r) * cb;
         std::int32_t* o = out + pixel(r0 + r, k, 2 * bins, ops) + c0;
         std::int32_t* oi = o + static_cast<std::size_t>(bins) * ops;
-        for (int c = 0; c < cb; ++c) {
-          const std::int64_t ar = z.re[ka + l0 + c], ai = z.im[ka + l0 + c];
-          const std::int64_t br = z.re[kb + l0 + c], bi = z.im[kb + l0 + c];
-          const std::int64_t er = ar + br, ei = ai - bi;
-          const std::int64_t orr = ai + bi, od = br - ar;
-          o[c] = static_cast<std::int32_t>(
-              fixed_round_shift(er * (std::int64_t{1} << kTw) + wr * orr - wi * od, kTw + 1));
-          oi[c] = static_cast<std::int32_t>(
-              fixed_round_shift(ei * (std::int64_t{1} << kTw) + wr * od + wi * orr, kTw + 1));
-        }
+        st.run.split_forward(cb, z.re + ka + l0, z.im + ka + l0, z.re + kb + l0, z.im + kb + l0, wr,
+                             wi, o, oi);
       }
     }
   }
 }
 
-// Column transforms over H of spectrum columns [0, Wf): forward in place on `out`, or the
-// inverse from `in` into the packed rows of `out` (pixel 0 = Re Y0, 1 = Re Y[W/2], 2k and
-// 2k+1 = Y[k]).
+// The column transforms over H: forward in place, inverse into the packed rows of `out`.
 template <bool kInverse>
 void columns(const PlanState& st, const std::int32_t* in, std::size_t ips, std::int32_t* out,
              std::size_t ops, int c0, int cb, const Scratch& s) {
-  const int half = st.half;
-  const int bins = half + 1;
-  const int group = std::min(bins, std::max(1, kLaneBudget / cb));
-  for (int k0 = 0; k0 < bins; k0 += group) {
-    const int cols = std::min(group, bins - k0);
-    const std::size_t lanes = static_cast<std::size_t>(cols) * static_cast<std::size_t>(cb);
-    for (int y = 0; y < st.h; ++y) {
-      for (int j = 0; j < cols; ++j) {
-        const std::int32_t* px = in + pixel(y, k0 + j, 2 * bins, ips) + c0;
-        const std::int32_t* pxi = px + static_cast<std::size_t>(bins) * ips;
-        const std::size_t at =
-            static_cast<std::size_t>(y) * lanes + static_cast<std::size_t>(j) * cb;
-        std::copy(px, px + cb, s.a.re + at);
-        std::copy(pxi, pxi + cb, s.a.im + at);
-      }
-    }
-    const Split f = run_fft<kInverse>(st.col, lanes, s.a, s.b);
-    for (int y = 0; y < st.h; ++y) {
-      for (int j = 0; j < cols; ++j) {
-        const int k = k0 + j;
-        const std::size_t at =
-            static_cast<std::size_t>(y) * lanes + static_cast<std::size_t>(j) * cb;
-        if constexpr (kInverse) {
-          if (k == 0 || k == half) {
-            std::copy(f.re + at, f.re + at + cb, out + pixel(y, k == 0 ? 0 : 1, st.w, ops) + c0);
-          } else {
-            std::copy(f.re + at, f.re + at + cb, out + pixel(y, 2 * k, st.w, ops) + c0);
-            std::copy(f.im + at, f.im + at + cb, out + pixel(y, 2 * k + 1, st.w, ops) + c0);
-          }
-        } else {
-          std::int32_t* px = out + pixel(y, k, 2 * bins, ops) + c0;
-          std::copy(f.re + at, f.re + at + cb, px);
-          std::copy(f.im + at, f.im + at + cb, px + static_cast<std::size_t>(bins) * ops);
-        }
-      }
-    }
-  }
+  detail::column_pass<kInverse, false>(
+      st.h, st.w, in, ips, out, ops, c0, cb, s, [&](std::size_t lanes, Split a, Split b) {
+        return (kInverse ? st.run.inverse : st.run.forward)(st.col, lanes, a, b);
+      });
 }
 
 // Complex-to-real over W of the packed rows of `out`, in place: Z[k] = (X[k] + conj X[N-k] +
@@ -382,21 +394,10 @@ void inverse_rows(const PlanState& st, std::int32_t* out, std::size_t ops, int c
         const std::int32_t* xb = row + static_cast<std::size_t>(2 * (half - k)) * ops;
         const std::int64_t wr = st.split_re[k];
         const std::int64_t wi = st.split_im[k];
-        for (int c = 0; c < cb; ++c) {
-          const std::int64_t sr = std::int64_t{xk[c]} + xb[c];
-          const std::int64_t si = std::int64_t{xk[ops + c]} - xb[ops + c];
-          const std::int64_t dr = std::int64_t{xk[c]} - xb[c];
-          const std::int64_t di = std::int64_t{xk[ops + c]} + xb[ops + c];
-          const std::int64_t tr = dr * wr + di * wi;
-          const std::int64_t ti = di * wr - dr * wi;
-          s.a.re[at + c] = static_cast<std::int32_t>(
-              fixed_round_shift(sr * (std::int64_t{1} << kTw) - ti, kTw + 1));
-          s.a.im[at + c] = static_cast<std::int32_t>(
-              fixed_round_shift(si * (std::int64_t{1} << kTw) + tr, kTw + 1));
-        }
+        st.run.split_inverse(cb, xk, xk + ops, xb, xb + ops, wr, wi, s.a.re + at, s.a.im + at);
       }
     }
-    const Split z = run_fft<true>(st.row, lanes, s.a, s.b);
+    const Split z = st.run.inverse(st.row, lanes, s.a, s.b);
     for (int n = 0; n < half; ++n) {
       for (int r = 0; r < rows; ++r) {
         const std::size_t at =
@@ -407,18 +408,6 @@ void inverse_rows(const PlanState& st, std::int32_t* out, std::size_t ops, int c
       }
     }
   }
-}
-
-const PlanState& checked_state(const void* state) {
-  if (state == nullptr) fail("forward/inverse on a plan without a successful init()");
-  return *static_cast<const PlanState*>(state);
-}
-
-Scratch checked_scratch(std::span<std::byte> scratch, const PlanState& st, int channels) {
-  SpanCarver carver(scratch);
-  Scratch s = carve_scratch(carver, st.h, st.w, channels);
-  if (carver.overflowed()) fail("scratch smaller than scratch_bytes()");
-  return s;
 }
 
 }  // namespace
@@ -465,7 +454,7 @@ std::size_t FixedRfft2Plan::persistent_bytes(int h, int w) {
 std::size_t FixedRfft2Plan::scratch_bytes(int h, int w, int channels) {
   if (frac_bits_for(h, w) < 0 || channels < 1) return 0;
   SpanCarver carver;
-  carve_scratch(carver, h, w, channels);
+  detail::carve_split_scratch<Split>(carver, h, w, channels);
   return carver.used();
 }
 
@@ -476,15 +465,8 @@ Status FixedRfft2Plan::init(int h, int w, std::span<std::byte> persistent) {
         "2^22, got H=" +
         std::to_string(h) + " W=" + std::to_string(w));
   }
-  const std::size_t need = persistent_bytes(h, w);
-  if (persistent.size() < need) {
-    return resource_exhausted("fixed rfft2: persistent storage of " +
-                              std::to_string(persistent.size()) + " bytes, needs " +
-                              std::to_string(need));
-  }
-  if (!detail::is_aligned(persistent.data())) {
-    return invalid_argument("fixed rfft2: persistent storage must be 64-byte aligned");
-  }
+  PANONAV_RETURN_IF_ERROR(
+      detail::check_persistent(persistent, persistent_bytes(h, w), h, w, kPlanName));
   SpanCarver carver(persistent);
   const PlanState* st = lay_out(h, w, carver);
   if (st == nullptr) return internal_error("fixed rfft2: plan layout does not fit its own size");
@@ -499,29 +481,23 @@ void FixedRfft2Plan::forward(const std::int8_t* in, std::size_t in_pixel_stride,
                              std::int32_t zero_point, std::int32_t* out,
                              std::size_t out_pixel_stride, int c_begin, int c_end,
                              std::span<std::byte> scratch) const {
-  if (c_end <= c_begin) return;
-  const PlanState& st = checked_state(state_);
-  const Scratch s = checked_scratch(scratch, st, c_end - c_begin);
-  for (int c0 = c_begin; c0 < c_end; c0 += kLaneBudget) {
-    const int cb = std::min(kLaneBudget, c_end - c0);
-    forward_rows(st, in, in_pixel_stride, zero_point, out, out_pixel_stride, c0, cb, s);
-    if (st.h > 1) {
-      columns<false>(st, out, out_pixel_stride, out, out_pixel_stride, c0, cb, s);
-    }
-  }
+  detail::run_channel_blocks<PlanState, Split>(
+      state_, scratch, c_begin, c_end, kPlanName,
+      [&](const PlanState& st, const Scratch& s, int c0, int cb) {
+        forward_rows(st, in, in_pixel_stride, zero_point, out, out_pixel_stride, c0, cb, s);
+        if (st.h > 1) columns<false>(st, out, out_pixel_stride, out, out_pixel_stride, c0, cb, s);
+      });
 }
 
 void FixedRfft2Plan::inverse(const std::int32_t* in, std::size_t in_pixel_stride, std::int32_t* out,
                              std::size_t out_pixel_stride, int c_begin, int c_end,
                              std::span<std::byte> scratch) const {
-  if (c_end <= c_begin) return;
-  const PlanState& st = checked_state(state_);
-  const Scratch s = checked_scratch(scratch, st, c_end - c_begin);
-  for (int c0 = c_begin; c0 < c_end; c0 += kLaneBudget) {
-    const int cb = std::min(kLaneBudget, c_end - c0);
-    columns<true>(st, in, in_pixel_stride, out, out_pixel_stride, c0, cb, s);
-    inverse_rows(st, out, out_pixel_stride, c0, cb, s);
-  }
+  detail::run_channel_blocks<PlanState, Split>(
+      state_, scratch, c_begin, c_end, kPlanName,
+      [&](const PlanState& st, const Scratch& s, int c0, int cb) {
+        columns<true>(st, in, in_pixel_stride, out, out_pixel_stride, c0, cb, s);
+        inverse_rows(st, out, out_pixel_stride, c0, cb, s);
+      });
 }
 
 }  // namespace panonav::fft

@@ -12,26 +12,44 @@
 
 namespace panonav::fft::detail {
 
+// The twiddles of legs 1 .. kLegs of one butterfly (all 1 when !kTwiddle, and then unread).
+template <bool kTwiddle, int kLegs>
+struct LegTwiddles {
+  float re[kLegs] = {};
+  float im[kLegs] = {};
+  LegTwiddles(const float* tw_re, const float* tw_im) {
+    for (int t = 0; t < kLegs; ++t) {
+      re[t] = kTwiddle ? tw_re[t] : 1.0f;
+      im[t] = kTwiddle ? tw_im[t] : 0.0f;
+    }
+  }
+};
+
+// y = v times leg t's twiddle, or v itself where every twiddle is 1.
+template <bool kTwiddle, int kLegs>
+inline void store_leg(const LegTwiddles<kTwiddle, kLegs>& w, int t, float vr, float vi, float& yr,
+                      float& yi) {
+  if constexpr (kTwiddle) {
+    yr = vr * w.re[t] - vi * w.im[t];
+    yi = vr * w.im[t] + vi * w.re[t];
+  } else {
+    yr = vr;
+    yi = vi;
+  }
+}
+
 template <bool kTwiddle>
 inline void radix2_group(std::size_t sl, std::size_t ms, const float* __restrict xr,
                          const float* __restrict xi, float* __restrict y0r, float* __restrict y0i,
                          float* __restrict y1r, float* __restrict y1i, const float* tw_re,
                          const float* tw_im) {
-  const float w1r = kTwiddle ? tw_re[0] : 1.0f;
-  const float w1i = kTwiddle ? tw_im[0] : 0.0f;
+  const LegTwiddles<kTwiddle, 1> w(tw_re, tw_im);
   for (std::size_t i = 0; i < sl; ++i) {
     const float a0r = xr[i], a0i = xi[i];
     const float a1r = xr[i + ms], a1i = xi[i + ms];
     y0r[i] = a0r + a1r;
     y0i[i] = a0i + a1i;
-    const float dr = a0r - a1r, di = a0i - a1i;
-    if constexpr (kTwiddle) {
-      y1r[i] = dr * w1r - di * w1i;
-      y1i[i] = dr * w1i + di * w1r;
-    } else {
-      y1r[i] = dr;
-      y1i[i] = di;
-    }
+    store_leg(w, 0, a0r - a1r, a0i - a1i, y1r[i], y1i[i]);
   }
 }
 
@@ -41,10 +59,7 @@ inline void radix3_group(std::size_t sl, std::size_t ms, const float* __restrict
                          float* __restrict y1r, float* __restrict y1i, float* __restrict y2r,
                          float* __restrict y2i, const float* tw_re, const float* tw_im) {
   constexpr float kSin = static_cast<float>(0.86602540378443864676);  // sin(2 pi / 3)
-  float w1r = 1.0f, w1i = 0.0f, w2r = 1.0f, w2i = 0.0f;
-  if constexpr (kTwiddle) {
-    w1r = tw_re[0], w1i = tw_im[0], w2r = tw_re[1], w2i = tw_im[1];
-  }
+  const LegTwiddles<kTwiddle, 2> w(tw_re, tw_im);
   for (std::size_t i = 0; i < sl; ++i) {
     const float a0r = xr[i], a0i = xi[i];
     const float a1r = xr[i + ms], a1i = xi[i + ms];
@@ -56,15 +71,8 @@ inline void radix3_group(std::size_t sl, std::size_t ms, const float* __restrict
     y0i[i] = a0i + ti;
     const float v1r = mr + di, v1i = mi - dr;
     const float v2r = mr - di, v2i = mi + dr;
-    if constexpr (kTwiddle) {
-      y1r[i] = v1r * w1r - v1i * w1i;
-      y1i[i] = v1r * w1i + v1i * w1r;
-      y2r[i] = v2r * w2r - v2i * w2i;
-      y2i[i] = v2r * w2i + v2i * w2r;
-    } else {
-      y1r[i] = v1r, y1i[i] = v1i;
-      y2r[i] = v2r, y2i[i] = v2i;
-    }
+    store_leg(w, 0, v1r, v1i, y1r[i], y1i[i]);
+    store_leg(w, 1, v2r, v2i, y2r[i], y2i[i]);
   }
 }
 
@@ -74,11 +82,7 @@ inline void radix4_group(std::size_t sl, std::size_t ms, const float* __restrict
                          float* __restrict y1r, float* __restrict y1i, float* __restrict y2r,
                          float* __restrict y2i, float* __restrict y3r, float* __restrict y3i,
                          const float* tw_re, const float* tw_im) {
-  float w1r = 1.0f, w1i = 0.0f, w2r = 1.0f, w2i = 0.0f, w3r = 1.0f, w3i = 0.0f;
-  if constexpr (kTwiddle) {
-    w1r = tw_re[0], w1i = tw_im[0], w2r = tw_re[1], w2i = tw_im[1];
-    w3r = tw_re[2], w3i = tw_im[2];
-  }
+  const LegTwiddles<kTwiddle, 3> w(tw_re, tw_im);
   for (std::size_t i = 0; i < sl; ++i) {
     const float a0r = xr[i], a0i = xi[i];
     const float a1r = xr[i + ms], a1i = xi[i + ms];
@@ -94,18 +98,9 @@ inline void radix4_group(std::size_t sl, std::size_t ms, const float* __restrict
     const float v1r = t1r + t3i, v1i = t1i - t3r;
     const float v2r = t0r - t2r, v2i = t0i - t2i;
     const float v3r = t1r - t3i, v3i = t1i + t3r;
-    if constexpr (kTwiddle) {
-      y1r[i] = v1r * w1r - v1i * w1i;
-      y1i[i] = v1r * w1i + v1i * w1r;
-      y2r[i] = v2r * w2r - v2i * w2i;
-      y2i[i] = v2r * w2i + v2i * w2r;
-      y3r[i] = v3r * w3r - v3i * w3i;
-      y3i[i] = v3r * w3i + v3i * w3r;
-    } else {
-      y1r[i] = v1r, y1i[i] = v1i;
-      y2r[i] = v2r, y2i[i] = v2i;
-      y3r[i] = v3r, y3i[i] = v3i;
-    }
+    store_leg(w, 0, v1r, v1i, y1r[i], y1i[i]);
+    store_leg(w, 1, v2r, v2i, y2r[i], y2i[i]);
+    store_leg(w, 2, v3r, v3i, y3r[i], y3i[i]);
   }
 }
 
@@ -120,12 +115,7 @@ inline void radix5_group(std::size_t sl, std::size_t ms, const float* __restrict
   constexpr float kC2 = static_cast<float>(-0.80901699437494742410);  // cos(4 pi / 5)
   constexpr float kS1 = static_cast<float>(0.95105651629515357212);   // sin(2 pi / 5)
   constexpr float kS2 = static_cast<float>(0.58778525229247312917);   // sin(4 pi / 5)
-  float w1r = 1.0f, w1i = 0.0f, w2r = 1.0f, w2i = 0.0f;
-  float w3r = 1.0f, w3i = 0.0f, w4r = 1.0f, w4i = 0.0f;
-  if constexpr (kTwiddle) {
-    w1r = tw_re[0], w1i = tw_im[0], w2r = tw_re[1], w2i = tw_im[1];
-    w3r = tw_re[2], w3i = tw_im[2], w4r = tw_re[3], w4i = tw_im[3];
-  }
+  const LegTwiddles<kTwiddle, 4> w(tw_re, tw_im);
   for (std::size_t i = 0; i < sl; ++i) {
     const float a0r = xr[i], a0i = xi[i];
     const float a1r = xr[i + ms], a1i = xi[i + ms];
@@ -147,21 +137,10 @@ inline void radix5_group(std::size_t sl, std::size_t ms, const float* __restrict
     const float v2r = p2r + q2i, v2i = p2i - q2r;
     const float v3r = p2r - q2i, v3i = p2i + q2r;
     const float v4r = p1r - q1i, v4i = p1i + q1r;
-    if constexpr (kTwiddle) {
-      y1r[i] = v1r * w1r - v1i * w1i;
-      y1i[i] = v1r * w1i + v1i * w1r;
-      y2r[i] = v2r * w2r - v2i * w2i;
-      y2i[i] = v2r * w2i + v2i * w2r;
-      y3r[i] = v3r * w3r - v3i * w3i;
-      y3i[i] = v3r * w3i + v3i * w3r;
-      y4r[i] = v4r * w4r - v4i * w4i;
-      y4i[i] = v4r * w4i + v4i * w4r;
-    } else {
-      y1r[i] = v1r, y1i[i] = v1i;
-      y2r[i] = v2r, y2i[i] = v2i;
-      y3r[i] = v3r, y3i[i] = v3i;
-      y4r[i] = v4r, y4i[i] = v4i;
-    }
+    store_leg(w, 0, v1r, v1i, y1r[i], y1i[i]);
+    store_leg(w, 1, v2r, v2i, y2r[i], y2i[i]);
+    store_leg(w, 2, v3r, v3i, y3r[i], y3i[i]);
+    store_leg(w, 3, v4r, v4i, y4r[i], y4i[i]);
   }
 }
 

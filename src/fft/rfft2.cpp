@@ -10,12 +10,10 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
-#include <new>
 #include <string>
 
 #include "fft/complex_fft.hpp"
+#include "fft/rfft2_blocks.hpp"
 #include "fft/rfft_split.hpp"
 #include "fft/span_carver.hpp"
 
@@ -23,12 +21,14 @@ namespace panonav::fft {
 namespace {
 
 using detail::ComplexFftPlan;
+using detail::copy_lanes;
+using detail::kLaneBudget;
+using detail::pixel;
 using detail::SpanCarver;
 using detail::SplitView;
+using Scratch = detail::SplitScratch<SplitView>;
 
-// Floats per gathered element: a block of channels, times as many rows or columns as fit, so
-// that even a 1- or 3-channel tensor gives the butterflies long contiguous runs.
-constexpr int kLaneBudget = 64;
+constexpr const char* kPlanName = "rfft2";
 
 struct PlanState {
   int h = 0;
@@ -57,86 +57,9 @@ Status validate(int h, int w) {
   return Status::ok();
 }
 
-// The whole persistent layout, run once measuring and once for real.
 PlanState* lay_out(int h, int w, SpanCarver& carver) {
-  PlanState* placed = carver.take<PlanState>(1);
-  PlanState measured;
-  PlanState& st = placed != nullptr ? *new (placed) PlanState{} : measured;
-  st.h = h;
-  st.w = w;
-  st.half = w / 2;
-  if (!detail::build_complex_fft(h, carver, st.col)) return nullptr;
-  if (!detail::build_complex_fft(st.half, carver, st.row)) return nullptr;
-  const std::size_t bins = static_cast<std::size_t>(st.half) + 1;
-  float* re = carver.take<float>(bins);
-  float* im = carver.take<float>(bins);
-  if (carver.measuring() || carver.overflowed()) return nullptr;
-  for (std::size_t k = 0; k < bins; ++k) {
-    detail::unit_root(static_cast<std::int64_t>(k), w, re[k], im[k]);
-  }
-  st.split_re = re;
-  st.split_im = im;
-  return placed;
-}
-
-std::size_t lanes_bound(int channels, int count) {
-  return static_cast<std::size_t>(
-      std::min<long long>(kLaneBudget, static_cast<long long>(channels) * count));
-}
-
-struct Scratch {
-  SplitView a;
-  SplitView b;
-};
-
-// Both the size query and every call carve the scratch the same way.
-Scratch carve_scratch(SpanCarver& carver, int h, int w, int channels) {
-  const int half = w / 2;
-  const std::size_t floats = std::max(static_cast<std::size_t>(h) * lanes_bound(channels, half + 1),
-                                      static_cast<std::size_t>(half) * lanes_bound(channels, h));
-  Scratch s;
-  s.a.re = carver.take<float>(floats);
-  s.a.im = carver.take<float>(floats);
-  s.b.re = carver.take<float>(floats);
-  s.b.im = carver.take<float>(floats);
-  return s;
-}
-
-// Contract violations (no successful init, a scratch smaller than scratch_bytes) would
-// otherwise be silent out-of-bounds accesses on the per-frame path; stopping loudly is the
-// lesser evil.
-[[noreturn]] void too_small_scratch(std::size_t have, std::size_t need) {
-  std::fprintf(stderr, "panonav rfft2: scratch of %zu bytes, needs %zu (see scratch_bytes)\n", have,
-               need);
-  std::abort();
-}
-
-[[noreturn]] void not_initialised() {
-  std::fprintf(stderr, "panonav rfft2: forward/inverse on a plan without a successful init()\n");
-  std::abort();
-}
-
-const PlanState& checked_state(const void* state) {
-  if (state == nullptr) not_initialised();
-  return *static_cast<const PlanState*>(state);
-}
-
-Scratch checked_scratch(std::span<std::byte> scratch, const PlanState& st, int channels) {
-  SpanCarver carver(scratch);
-  Scratch s = carve_scratch(carver, st.h, st.w, channels);
-  if (carver.overflowed()) too_small_scratch(scratch.size(), carver.used());
-  return s;
-}
-
-inline void copy_lanes(int n, const float* __restrict src, float* __restrict dst) {
-  for (int c = 0; c < n; ++c) dst[c] = src[c];
-}
-
-// Pixel (y, x) of a view whose rows are `width` pixels of `stride` floats.
-inline std::size_t pixel(int y, int x, int width, std::size_t stride) {
-  return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-          static_cast<std::size_t>(x)) *
-         stride;
+  return detail::lay_out_plan<PlanState, float>(h, w, carver, detail::build_complex_fft,
+                                                detail::unit_root);
 }
 
 void forward_rows(const PlanState& st, const float* in, std::size_t ips, float* out,
@@ -171,72 +94,15 @@ void forward_rows(const PlanState& st, const float* in, std::size_t ips, float* 
   }
 }
 
-// In-place complex FFT over H of spectrum columns [0, W/2+1) of `out`.
-void forward_columns(const PlanState& st, float* out, std::size_t ops, int c0, int cb,
-                     const Scratch& s) {
-  const int bins = st.half + 1;
-  const int group = std::min(bins, std::max(1, kLaneBudget / cb));
-  for (int k0 = 0; k0 < bins; k0 += group) {
-    const int cols = std::min(group, bins - k0);
-    const std::size_t lanes = static_cast<std::size_t>(cols) * static_cast<std::size_t>(cb);
-    for (int y = 0; y < st.h; ++y) {
-      for (int j = 0; j < cols; ++j) {
-        const float* px = out + pixel(y, k0 + j, 2 * bins, ops) + c0;
-        const std::size_t at =
-            static_cast<std::size_t>(y) * lanes + static_cast<std::size_t>(j) * cb;
-        copy_lanes(cb, px, s.a.re + at);
-        copy_lanes(cb, px + static_cast<std::size_t>(bins) * ops, s.a.im + at);
-      }
-    }
-    const SplitView f = detail::run_complex_fft(st.col, lanes, s.a, s.b);
-    for (int y = 0; y < st.h; ++y) {
-      for (int j = 0; j < cols; ++j) {
-        float* px = out + pixel(y, k0 + j, 2 * bins, ops) + c0;
-        const std::size_t at =
-            static_cast<std::size_t>(y) * lanes + static_cast<std::size_t>(j) * cb;
-        copy_lanes(cb, f.re + at, px);
-        copy_lanes(cb, f.im + at, px + static_cast<std::size_t>(bins) * ops);
-      }
-    }
-  }
-}
-
-// Inverse complex FFT over H of each spectrum column of `in`, packed into the rows of `out`:
-// pixel 0 = Re Y0, pixel 1 = Re Y[W/2], pixels 2k, 2k+1 = Y[k]. The imaginary parts of bins 0
-// and W/2 are dropped here because the complex-to-real step ignores them.
-void inverse_columns(const PlanState& st, const float* in, std::size_t ips, float* out,
-                     std::size_t ops, int c0, int cb, const Scratch& s) {
-  const int half = st.half;
-  const int bins = half + 1;
-  const int group = std::min(bins, std::max(1, kLaneBudget / cb));
-  for (int k0 = 0; k0 < bins; k0 += group) {
-    const int cols = std::min(group, bins - k0);
-    const std::size_t lanes = static_cast<std::size_t>(cols) * static_cast<std::size_t>(cb);
-    // Swapping re and im on the way in and out turns the forward FFT into the inverse.
-    for (int y = 0; y < st.h; ++y) {
-      for (int j = 0; j < cols; ++j) {
-        const float* px = in + pixel(y, k0 + j, 2 * bins, ips) + c0;
-        const std::size_t at =
-            static_cast<std::size_t>(y) * lanes + static_cast<std::size_t>(j) * cb;
-        copy_lanes(cb, px, s.a.im + at);
-        copy_lanes(cb, px + static_cast<std::size_t>(bins) * ips, s.a.re + at);
-      }
-    }
-    const SplitView f = detail::run_complex_fft(st.col, lanes, s.a, s.b);
-    for (int y = 0; y < st.h; ++y) {
-      for (int j = 0; j < cols; ++j) {
-        const int k = k0 + j;
-        const std::size_t at =
-            static_cast<std::size_t>(y) * lanes + static_cast<std::size_t>(j) * cb;
-        if (k == 0 || k == half) {
-          copy_lanes(cb, f.im + at, out + pixel(y, k == 0 ? 0 : 1, st.w, ops) + c0);
-        } else {
-          copy_lanes(cb, f.im + at, out + pixel(y, 2 * k, st.w, ops) + c0);
-          copy_lanes(cb, f.re + at, out + pixel(y, 2 * k + 1, st.w, ops) + c0);
-        }
-      }
-    }
-  }
+// The complex FFT over H of every spectrum column: in place (forward), or into the packed rows
+// of `out` (inverse, the forward FFT with re and im swapped).
+template <bool kInverse>
+void columns(const PlanState& st, const float* in, std::size_t ips, float* out, std::size_t ops,
+             int c0, int cb, const Scratch& s) {
+  detail::column_pass<kInverse, kInverse>(st.h, st.w, in, ips, out, ops, c0, cb, s,
+                                          [&](std::size_t lanes, SplitView a, SplitView b) {
+                                            return detail::run_complex_fft(st.col, lanes, a, b);
+                                          });
 }
 
 // Complex-to-real over W of the packed rows of `out`, in place, scaled by 1 / (H W).
@@ -251,7 +117,7 @@ void inverse_rows(const PlanState& st, float* out, std::size_t ops, int c0, int 
     for (int r = 0; r < rows; ++r) {
       const std::size_t lane0 = static_cast<std::size_t>(r) * cb;
       const float* row = out + pixel(r0 + r, 0, st.w, ops) + c0;
-      // The FFT input is stored re/im-swapped, as in inverse_columns.
+      // The FFT input is stored re/im-swapped, as in the inverse columns pass.
       detail::split_inverse_dc(cb, row, row + ops, scale, s.a.im + lane0, s.a.re + lane0);
       for (int k = 1; k < half; ++k) {
         const std::size_t at = static_cast<std::size_t>(k) * lanes + lane0;
@@ -286,21 +152,14 @@ std::size_t Rfft2Plan::persistent_bytes(int h, int w) {
 std::size_t Rfft2Plan::scratch_bytes(int h, int w, int channels) {
   if (!validate(h, w).is_ok() || channels < 1) return 0;
   SpanCarver carver;
-  carve_scratch(carver, h, w, channels);
+  detail::carve_split_scratch<SplitView>(carver, h, w, channels);
   return carver.used();
 }
 
 Status Rfft2Plan::init(int h, int w, std::span<std::byte> persistent) {
   PANONAV_RETURN_IF_ERROR(validate(h, w));
-  const std::size_t need = persistent_bytes(h, w);
-  if (persistent.size() < need) {
-    return resource_exhausted("rfft2: persistent storage of " + std::to_string(persistent.size()) +
-                              " bytes, an H=" + std::to_string(h) + " W=" + std::to_string(w) +
-                              " plan needs " + std::to_string(need));
-  }
-  if (!detail::is_aligned(persistent.data())) {
-    return invalid_argument("rfft2: persistent storage must be 64-byte aligned");
-  }
+  PANONAV_RETURN_IF_ERROR(
+      detail::check_persistent(persistent, persistent_bytes(h, w), h, w, kPlanName));
   SpanCarver carver(persistent);
   const PlanState* st = lay_out(h, w, carver);
   if (st == nullptr) return internal_error("rfft2: plan layout does not fit its own size");
@@ -313,27 +172,23 @@ Status Rfft2Plan::init(int h, int w, std::span<std::byte> persistent) {
 void Rfft2Plan::forward(const float* in, std::size_t in_pixel_stride, float* out,
                         std::size_t out_pixel_stride, int c_begin, int c_end,
                         std::span<std::byte> scratch) const {
-  if (c_end <= c_begin) return;
-  const PlanState& st = checked_state(state_);
-  const Scratch s = checked_scratch(scratch, st, c_end - c_begin);
-  for (int c0 = c_begin; c0 < c_end; c0 += kLaneBudget) {
-    const int cb = std::min(kLaneBudget, c_end - c0);
-    forward_rows(st, in, in_pixel_stride, out, out_pixel_stride, c0, cb, s);
-    if (st.h > 1) forward_columns(st, out, out_pixel_stride, c0, cb, s);
-  }
+  detail::run_channel_blocks<PlanState, SplitView>(
+      state_, scratch, c_begin, c_end, kPlanName,
+      [&](const PlanState& st, const Scratch& s, int c0, int cb) {
+        forward_rows(st, in, in_pixel_stride, out, out_pixel_stride, c0, cb, s);
+        if (st.h > 1) columns<false>(st, out, out_pixel_stride, out, out_pixel_stride, c0, cb, s);
+      });
 }
 
 void Rfft2Plan::inverse(const float* in, std::size_t in_pixel_stride, float* out,
                         std::size_t out_pixel_stride, int c_begin, int c_end,
                         std::span<std::byte> scratch) const {
-  if (c_end <= c_begin) return;
-  const PlanState& st = checked_state(state_);
-  const Scratch s = checked_scratch(scratch, st, c_end - c_begin);
-  for (int c0 = c_begin; c0 < c_end; c0 += kLaneBudget) {
-    const int cb = std::min(kLaneBudget, c_end - c0);
-    inverse_columns(st, in, in_pixel_stride, out, out_pixel_stride, c0, cb, s);
-    inverse_rows(st, out, out_pixel_stride, c0, cb, s);
-  }
+  detail::run_channel_blocks<PlanState, SplitView>(
+      state_, scratch, c_begin, c_end, kPlanName,
+      [&](const PlanState& st, const Scratch& s, int c0, int cb) {
+        columns<true>(st, in, in_pixel_stride, out, out_pixel_stride, c0, cb, s);
+        inverse_rows(st, out, out_pixel_stride, c0, cb, s);
+      });
 }
 
 }  // namespace panonav::fft

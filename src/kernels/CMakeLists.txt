@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 set(panonav_kernels_sources
-  dispatch.cpp
+  f32_resize_sum_dispatch.cpp
+  s8_pointwise_dispatch.cpp
   f32_conv2d.cpp
   f32_conv2d_pack.cpp
   f32_conv2d_run.cpp
@@ -21,7 +22,6 @@ set(panonav_kernels_sources
   reference/s8_maxpool3x3s2p1__scalar.cpp
   reference/s8_resize_bilinear__scalar.cpp
   reference/s8_resize_sum__scalar.cpp
-  reference/s8_pointwise_dispatch.cpp
   reference/s8_prelu_add__scalar.cpp
   reference/s8_quantize_f32__scalar.cpp
   reference/s8_argmax_u8__scalar.cpp)
@@ -39,8 +39,9 @@ if(PANONAV_ARCH_X86)
        x86/s8_conv2d_ukernel__avx512vnni.cpp)
   set_source_files_properties(x86/s8_conv2d_ukernel__avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2")
-  # Integer-only loops (s8_pointwise_body.hpp); no float is computed in these files, and
-  # contraction is off so that it stays so whatever the flags imply.
+  # The pointwise loops (s8_pointwise_body.hpp, f32_resize_body.hpp): the float ones (quantise,
+  # dequantise, normalise, the fp32 resize-sum) must round each product and sum as the
+  # references do, so contraction is off whatever the flags imply.
   list(APPEND panonav_kernels_sources x86/s8_pointwise__avx2.cpp x86/s8_pointwise__avx512.cpp
        x86/f32_resize_sum__avx512.cpp)
   set_source_files_properties(x86/f32_resize_sum__avx512.cpp PROPERTIES
@@ -59,3 +60,7 @@ elseif(PANONAV_ARCH_ARM64)
 endif()
 
 panonav_add_component(kernels ${panonav_kernels_sources})
+
+# The one ISA decision (dispatch.hpp) is also made for src/vision and src/fft, whose users link
+# the base component but not the kernels: it is compiled into base (added before this folder).
+target_sources(panonav_base PRIVATE dispatch.cpp)

@@ -1,59 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// fp32 2-D convolution over NHWC activations (batch 1), the one operator that carries almost all
-// of FreDSNet's cost. The scalar reference defines the result; fast variants pack the weights
-// once at start-up and must agree with it to float rounding.
+// Former name of f32_conv2d.hpp (the fp32 convolution's parameters and reference), kept while
+// src/nn includes it.
 #pragma once
 
-#include <cstddef>
-#include <cstdint>
-
-namespace panonav::kernels {
-
-enum class Padding : std::uint8_t { kZero, kCircular };  // circular wraps both axes
-enum class Activation : std::uint8_t { kNone, kRelu, kPrelu };
-// Where an optional residual tensor is added relative to the activation:
-//   kBeforeActivation: out = act(conv + residual_scale * residual)   (ResNet blocks)
-//   kAfterActivation:  out = act(conv) + residual_scale * residual   (FastFC, decoder links)
-enum class ResidualMode : std::uint8_t { kNone, kBeforeActivation, kAfterActivation };
-
-struct Conv2dShape {
-  int in_h = 0, in_w = 0, cin = 0;
-  int out_h = 0, out_w = 0, cout = 0;
-  int kh = 1, kw = 1;
-  int stride = 1;
-  int pad = 0;  // same on all four sides
-  Padding padding = Padding::kZero;
-};
-
-// Weights and the fused epilogue, in the reference layout. Pointers are borrowed.
-struct Conv2dParams {
-  Conv2dShape shape;
-  const float* weights = nullptr;  // OHWI: [cout][kh][kw][cin], contiguous
-  const float* bias = nullptr;     // [cout]; nullptr means zero
-  Activation activation = Activation::kNone;
-  const float* prelu_slopes = nullptr;  // [cout] when activation == kPrelu
-  ResidualMode residual_mode = ResidualMode::kNone;
-};
-
-// Per-call tensors. A pixel stride (in floats) larger than the channel count makes a channel
-// slice of a wider tensor, so split and concat cost nothing. Row stride = width * pixel stride.
-struct Conv2dArgs {
-  const float* in = nullptr;
-  std::size_t in_pixel_stride = 0;
-  float* out = nullptr;
-  std::size_t out_pixel_stride = 0;
-  // If true the convolution is added to what `out` already holds (before bias-free epilogue:
-  // out = epilogue(out_old + conv + bias)).
-  bool accumulate = false;
-  const float* residual = nullptr;  // out_h x out_w x cout view, when residual_mode != kNone
-  std::size_t residual_pixel_stride = 0;
-  float residual_scale = 1.0f;
-};
-
-// The reference: plain loops, obviously right. Computes output rows [row_begin, row_end).
-// Per output element: acc = (accumulate ? out_old : 0) + bias + sum over (ky, kx, ci) in that
-// order, then the residual/activation epilogue above.
-void f32_conv2d__scalar(const Conv2dParams& params, const Conv2dArgs& args, int row_begin,
-                        int row_end);
-
-}  // namespace panonav::kernels
+#include "kernels/f32_conv2d.hpp"  // IWYU pragma: export

@@ -5,8 +5,9 @@
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 
-#include "kernels/conv2d.hpp"
+#include "kernels/conv2d_shape.hpp"
 
 namespace panonav::kernels {
 
@@ -38,6 +39,16 @@ inline Conv2dTaskRange conv2d_task_range(int blocks, int tiles, int block_groups
   };
   return {slice(blocks, bg, block_groups), slice(blocks, bg + 1, block_groups),
           slice(tiles, tg, tile_groups), slice(tiles, tg + 1, tile_groups)};
+}
+
+// Task `task` of a packed convolution (PackedConv2d with F32Conv2dTasks, or PackedS8Conv2d
+// with S8Conv2dTasks), checked against the plan in debug builds.
+template <typename Packed, typename Tasks>
+Conv2dTaskRange conv2d_task_of(const Packed& packed, const Tasks& tasks, int task) {
+  assert(packed.ukernel != nullptr);
+  assert(task >= 0 && task < tasks.count());
+  return conv2d_task_range(packed.blocks, packed.tiles, tasks.block_groups, tasks.tile_groups,
+                           task);
 }
 
 }  // namespace panonav::kernels

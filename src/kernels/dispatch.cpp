@@ -28,9 +28,12 @@ bool cpu_has(Isa isa) {
     // __builtin_cpu_supports also checks that the OS saves the wider registers (XGETBV).
     case Isa::kAvx2:
       return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    // BW, VL and DQ too: the int8 pointwise loops use them, and requiring them here keeps
+    // one ISA one kernel set (no silent fallback to AVX2 inside an "avx512" run).
     case Isa::kAvx512:
-      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2") &&
-             __builtin_cpu_supports("fma");
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #endif
 #if defined(__aarch64__)
     case Isa::kNeon:
@@ -163,6 +166,11 @@ Result<Isa> selected_isa() {
                        isa_name(isa) + " (best available: " + isa_name(best_isa()) + ")");
   }
   return isa;
+}
+
+Isa selected_isa_or_scalar() {
+  const Result<Isa> isa = selected_isa();
+  return isa ? *isa : Isa::kScalar;
 }
 
 }  // namespace panonav::kernels

@@ -14,7 +14,7 @@ namespace panonav::kernels {
 enum class Isa : std::uint8_t {
   kScalar,  // portable C++, every target
   kAvx2,    // x86-64 AVX2 + FMA3
-  kAvx512,  // x86-64 AVX-512F (+ AVX2, FMA3)
+  kAvx512,  // x86-64 AVX-512 F, BW, VL, DQ (+ AVX2, FMA3); a Xeon Phi (F only) gets kAvx2
   kNeon,    // aarch64 Advanced SIMD (baseline there)
 };
 
@@ -46,5 +46,11 @@ bool isa_extension_usable(IsaExtension ext);
 // usable, or an error that says why not (unknown name, not built for this architecture, or not
 // supported by this CPU). Call it at start-up and report the Status.
 Result<Isa> selected_isa();
+
+// selected_isa() for code that chooses its loops without a Status to return (the camera-frame
+// conversions and resize in src/vision, the fixed-point FFT): PANONAV_ISA is honoured there as
+// in the engine, and a value the engine would refuse falls back to kScalar, whose loops run on
+// every CPU and give the same bytes as every other variant.
+Isa selected_isa_or_scalar();
 
 }  // namespace panonav::kernels

@@ -4,6 +4,7 @@
 // per-frame run in f32_conv2d_run.cpp.
 #include "kernels/f32_conv2d.hpp"
 #include "kernels/conv2d_task_range.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 
 #include <algorithm>
 #include <array>

@@ -9,7 +9,9 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/conv2d_tile_select.hpp"
 #include "kernels/f32_conv2d_ukernel.hpp"
+#include "kernels/f32_conv2d_ukernel_body.hpp"  // f32_conv2d_tap_rows
 
 namespace panonav::kernels {
 namespace {  // NOLINT(google-build-namespaces, cert-dcl59-cpp): see the file comment
@@ -31,13 +33,7 @@ void f32_conv2d_dot_tile(const F32Conv2dMicroArgs& p) {
 
   for (std::size_t t = 0; t < p.n_taps; ++t) {
     const float* a[M];
-    if (p.a_step != 0) {
-#pragma GCC unroll 16
-      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t] + i * p.a_step;
-    } else {
-#pragma GCC unroll 16
-      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
-    }
+    f32_conv2d_tap_rows<M>(p, t, a);
     const float* w = p.w + static_cast<std::size_t>(p.tap[t]) * tap_vectors * NC * kL;
     // Whichever operand is fewer stays in registers across the other loop.
     auto step = [&](std::size_t off, auto load_x) {
@@ -96,26 +92,10 @@ void f32_conv2d_dot_tile(const F32Conv2dMicroArgs& p) {
   }
 }
 
-template <class T, std::size_t M, std::size_t NC>
-void f32_conv2d_dot_tile_by_nc(const F32Conv2dMicroArgs& p) {
-  if constexpr (NC >= 1) {
-    if (p.nc == NC) {
-      f32_conv2d_dot_tile<T, M, NC>(p);
-      return;
-    }
-    f32_conv2d_dot_tile_by_nc<T, M, NC - 1>(p);
-  }
-}
-
 template <class T, std::size_t MR, std::size_t NCMAX>
 void f32_conv2d_dot_tile_dispatch(const F32Conv2dMicroArgs& p) {
-  if constexpr (MR >= 1) {
-    if (p.m == MR) {
-      f32_conv2d_dot_tile_by_nc<T, MR, NCMAX>(p);
-      return;
-    }
-    f32_conv2d_dot_tile_dispatch<T, MR - 1, NCMAX>(p);
-  }
+  conv2d_tile_select<MR, NCMAX>(
+      p.m, p.nc, [&p]<std::size_t M, std::size_t NC>() { f32_conv2d_dot_tile<T, M, NC>(p); });
 }
 
 }  // namespace

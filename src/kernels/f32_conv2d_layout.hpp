@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-#include "kernels/f32_conv2d.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 
 namespace panonav::kernels {
 

@@ -8,6 +8,7 @@
 
 #include "kernels/f32_conv2d.hpp"
 #include "kernels/f32_conv2d_layout.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 
 namespace panonav::kernels {
 

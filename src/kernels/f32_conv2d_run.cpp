@@ -10,19 +10,11 @@
 #include "kernels/conv2d_task_range.hpp"
 #include "kernels/f32_conv2d.hpp"
 #include "kernels/f32_conv2d_layout.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 #include "kernels/f32_conv2d_ukernel.hpp"
 
 namespace panonav::kernels {
 namespace {
-
-// Source row/column of padded coordinate i, or -1 for zero padding. The modulo runs only on
-// the border, so the common case costs a compare.
-inline int source_index(int i, int n, Padding padding) {
-  if (i >= 0 && i < n) return i;
-  if (padding == Padding::kZero) return -1;
-  const int r = i % n;
-  return r < 0 ? r + n : r;
-}
 
 // Fills the tile's indirection table for the m pixels from p0 and the chunk from c0, and
 // tap[t] with the indices of the taps kept: those touching the input for at least one pixel
@@ -43,7 +35,7 @@ std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t 
   const int ix_last = (ox + static_cast<int>(m) - 1) * s.stride - s.pad + s.kw - 1;
   if (ox + static_cast<int>(m) <= s.out_w && ix_first >= 0 && ix_last < s.in_w) {
     for (int ky = 0; ky < s.kh; ++ky) {
-      const int iy = source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
+      const int iy = conv2d_source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
       if (iy < 0) continue;
       const float* row = in + static_cast<std::size_t>(iy) * row_floats + c0;
       for (int kx = 0; kx < (merge_rows ? 1 : s.kw); ++kx) {
@@ -70,14 +62,14 @@ std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t 
   for (int ky = 0; ky < s.kh; ++ky) {
     const float* row[kF32Conv2dMaxMr];
     for (std::size_t i = 0; i < m; ++i) {
-      const int iy = source_index(iy0[i] + ky, s.in_h, s.padding);
+      const int iy = conv2d_source_index(iy0[i] + ky, s.in_h, s.padding);
       row[i] = iy < 0 ? nullptr : in + static_cast<std::size_t>(iy) * row_floats + c0;
     }
     for (int kx = 0; kx < s.kw; ++kx) {
       const float** dst = a + n * m;
       bool any = false;
       for (std::size_t i = 0; i < m; ++i) {
-        const int ix = source_index(ix0[i] + kx, s.in_w, s.padding);
+        const int ix = conv2d_source_index(ix0[i] + kx, s.in_w, s.padding);
         if (row[i] != nullptr && ix >= 0) {
           dst[i] = row[i] + static_cast<std::size_t>(ix) * in_stride;
           any = true;
@@ -97,16 +89,10 @@ std::size_t build_tile_table(const Conv2dShape& s, const float* in, std::size_t 
 
 void f32_conv2d_run(const PackedConv2d& packed, const Conv2dArgs& args, const F32Conv2dTasks& tasks,
                     int task, void* scratch) {
-  assert(packed.ukernel != nullptr && scratch != nullptr);
-  assert(task >= 0 && task < tasks.count());
+  assert(scratch != nullptr);
+  const auto [b_begin, b_end, t_begin, t_end] = conv2d_task_of(packed, tasks, task);
   const Conv2dShape& s = packed.shape;
   const F32Conv2dUkernel& k = *packed.ukernel;
-  const Conv2dTaskRange range =
-      conv2d_task_range(packed.blocks, packed.tiles, tasks.block_groups, tasks.tile_groups, task);
-  const int b_begin = range.block_begin;
-  const int b_end = range.block_end;
-  const int t_begin = range.tile_begin;
-  const int t_end = range.tile_end;
 
   const std::size_t taps = static_cast<std::size_t>(s.kh) * s.kw;
   const auto** a = static_cast<const float**>(scratch);

@@ -7,8 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "kernels/conv2d.hpp"
-#include "kernels/f32_conv2d.hpp"
+#include "kernels/conv2d_shape.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 
 namespace panonav::kernels {
 

@@ -13,10 +13,23 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/conv2d_tile_select.hpp"
 #include "kernels/f32_conv2d_ukernel.hpp"
 
 namespace panonav::kernels {
 namespace {  // NOLINT(google-build-namespaces, cert-dcl59-cpp): see the file comment
+
+// a[i] = the input row of pixel i for tap t: one pointer and a step (uniform table), or M.
+template <std::size_t M>
+inline void f32_conv2d_tap_rows(const F32Conv2dMicroArgs& p, std::size_t t, const float* (&a)[M]) {
+  if (p.a_step != 0) {
+#pragma GCC unroll 16
+    for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t] + i * p.a_step;
+  } else {
+#pragma GCC unroll 16
+    for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
+  }
+}
 
 template <class T, std::size_t M, std::size_t NV>
 void f32_conv2d_tile(const F32Conv2dMicroArgs& p) {
@@ -55,13 +68,7 @@ void f32_conv2d_tile(const F32Conv2dMicroArgs& p) {
   const std::size_t kc = p.kc;
   for (std::size_t t = 0; t < p.n_taps; ++t) {
     const float* a[M];
-    if (p.a_step != 0) {
-#pragma GCC unroll 16
-      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t] + i * p.a_step;
-    } else {
-#pragma GCC unroll 16
-      for (std::size_t i = 0; i < M; ++i) a[i] = p.a[t * M + i];
-    }
+    f32_conv2d_tap_rows<M>(p, t, a);
     const float* w = p.w + static_cast<std::size_t>(p.tap[t]) * kc * kNrb;
     for (std::size_t k = 0; k < p.k_len; ++k) {
       V wv[NV];
@@ -119,28 +126,11 @@ void f32_conv2d_tile(const F32Conv2dMicroArgs& p) {
   }
 }
 
-// Selects the instantiation for the tile's pixel count and vector count at run time; the
-// register tile itself must be fixed at compile time.
-template <class T, std::size_t M, std::size_t NV>
-void f32_conv2d_tile_by_nv(const F32Conv2dMicroArgs& p, std::size_t nv) {
-  if constexpr (NV >= 1) {
-    if (nv == NV) {
-      f32_conv2d_tile<T, M, NV>(p);
-      return;
-    }
-    f32_conv2d_tile_by_nv<T, M, NV - 1>(p, nv);
-  }
-}
-
 template <class T, std::size_t MR, std::size_t NVMAX>
 void f32_conv2d_tile_dispatch(const F32Conv2dMicroArgs& p) {
-  if constexpr (MR >= 1) {
-    if (p.m == MR) {
-      f32_conv2d_tile_by_nv<T, MR, NVMAX>(p, (p.nc + T::kLanes - 1) / T::kLanes);
-      return;
-    }
-    f32_conv2d_tile_dispatch<T, MR - 1, NVMAX>(p);
-  }
+  conv2d_tile_select<MR, NVMAX>(
+      p.m, (p.nc + T::kLanes - 1) / T::kLanes,
+      [&p]<std::size_t M, std::size_t NV>() { f32_conv2d_tile<T, M, NV>(p); });
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 
 #include <cstddef>
 
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 #include "kernels/resize_source_tap.hpp"
 
 namespace panonav::kernels {

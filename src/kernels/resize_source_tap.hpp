@@ -8,7 +8,7 @@
 // linker to pick one of the differently compiled copies).
 #pragma once
 
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 
 namespace panonav::kernels {
 namespace {

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "kernels/conv2d.hpp"
+#include "kernels/conv2d_shape.hpp"
 #include "kernels/s8_requant.hpp"
 
 namespace panonav::kernels {

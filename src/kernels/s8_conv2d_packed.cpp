@@ -9,7 +9,7 @@
 #include <string>
 
 #include "kernels/conv2d_task_range.hpp"
-#include "kernels/f32_conv2d.hpp"  // f32_conv2d_check_shape: the same shape rules
+#include "kernels/f32_conv2d_packed.hpp"  // f32_conv2d_check_shape: the same shape rules
 #include "kernels/s8_conv2d_packed.hpp"
 #include "kernels/s8_conv2d_ukernel.hpp"
 

@@ -15,18 +15,6 @@
 namespace panonav::kernels {
 namespace {
 
-// Source row/column of padded coordinate i, or -1 for zero padding (as the reference). The
-// wrap of circular padding is one add or subtract for the usual case of a pad below the size;
-// the division only for wider ones.
-inline int source_index(int i, int n, Padding padding) {
-  if (i >= 0 && i < n) return i;
-  if (padding == Padding::kZero) return -1;
-  if (i < 0 && i >= -n) return i + n;
-  if (i >= n && i < 2 * n) return i - n;
-  const int r = i % n;
-  return r < 0 ? r + n : r;
-}
-
 // Tap offsets from a pixel's top-left input pixel, for windows wholly inside the input: the
 // table entries of such a pixel are then one add each, with no padding test (most pixels of
 // a frame; the thin layers spend more time here than in the micro-kernel).
@@ -63,9 +51,9 @@ void build_tile_table(const Conv2dShape& s, const std::int8_t* in, std::size_t i
       for (std::size_t t = 0; t < taps; ++t) a[t * m + i] = base + to.off[t];
     } else {
       for (int ky = 0; ky < s.kh; ++ky) {
-        const int iy = source_index(iy0 + ky, s.in_h, s.padding);
+        const int iy = conv2d_source_index(iy0 + ky, s.in_h, s.padding);
         for (int kx = 0; kx < s.kw; ++kx) {
-          const int ix = source_index(ix0 + kx, s.in_w, s.padding);
+          const int ix = conv2d_source_index(ix0 + kx, s.in_w, s.padding);
           const std::size_t t = static_cast<std::size_t>(ky) * s.kw + kx;
           a[t * m + i] =
               iy < 0 || ix < 0
@@ -86,16 +74,10 @@ void build_tile_table(const Conv2dShape& s, const std::int8_t* in, std::size_t i
 
 void s8_conv2d_run(const PackedS8Conv2d& packed, const S8Conv2dArgs& args,
                    const S8Conv2dTasks& tasks, int task, void* scratch) {
-  assert(packed.ukernel != nullptr && scratch != nullptr);
-  assert(task >= 0 && task < tasks.count());
+  assert(scratch != nullptr);
+  const auto [b_begin, b_end, t_begin, t_end] = conv2d_task_of(packed, tasks, task);
   const Conv2dShape& s = packed.shape;
   const S8Conv2dUkernel& k = *packed.ukernel;
-  const Conv2dTaskRange range =
-      conv2d_task_range(packed.blocks, packed.tiles, tasks.block_groups, tasks.tile_groups, task);
-  const int b_begin = range.block_begin;
-  const int b_end = range.block_end;
-  const int t_begin = range.tile_begin;
-  const int t_end = range.tile_end;
 
   const std::size_t taps = static_cast<std::size_t>(s.kh) * s.kw;
   const std::size_t pixels = static_cast<std::size_t>(s.out_h) * s.out_w;

@@ -15,6 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/conv2d_tile_select.hpp"
 #include "kernels/s8_conv2d_ukernel.hpp"
 
 namespace panonav::kernels {
@@ -84,27 +85,11 @@ void s8_conv2d_tile(const S8Conv2dMicroArgs& p) {
   }
 }
 
-// Selects the instantiation for the tile's pixel count and vector count at run time.
-template <class T, std::size_t M, std::size_t NV>
-void s8_conv2d_tile_by_nv(const S8Conv2dMicroArgs& p, std::size_t nv) {
-  if constexpr (NV >= 1) {
-    if (nv == NV) {
-      s8_conv2d_tile<T, M, NV>(p);
-      return;
-    }
-    s8_conv2d_tile_by_nv<T, M, NV - 1>(p, nv);
-  }
-}
-
 template <class T, std::size_t MR, std::size_t NVMAX>
 void s8_conv2d_tile_dispatch(const S8Conv2dMicroArgs& p) {
-  if constexpr (MR >= 1) {
-    if (p.m == MR) {
-      s8_conv2d_tile_by_nv<T, MR, NVMAX>(p, (p.nc + T::kLanes - 1) / T::kLanes);
-      return;
-    }
-    s8_conv2d_tile_dispatch<T, MR - 1, NVMAX>(p);
-  }
+  conv2d_tile_select<MR, NVMAX>(
+      p.m, (p.nc + T::kLanes - 1) / T::kLanes,
+      [&p]<std::size_t M, std::size_t NV>() { s8_conv2d_tile<T, M, NV>(p); });
 }
 
 }  // namespace

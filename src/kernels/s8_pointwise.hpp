@@ -11,7 +11,7 @@
 #include <span>
 
 #include "kernels/dispatch.hpp"
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 #include "kernels/s8_add.hpp"
 #include "panonav/status.hpp"
 
@@ -143,9 +143,10 @@ struct S8PointwiseKernels {
   S8MaxPoolFn maxpool;
   S8ArgmaxFn argmax;
 };
-// The variant for `isa` (kScalar, kAvx2, kAvx512 on x86-64; others get the portable one).
+// The variant for `isa` (kScalar, kAvx2, kAvx512 on x86-64; others get the portable one), which
+// must be usable (selected_isa()).
 const S8PointwiseKernels& s8_pointwise_kernels(Isa isa);
-// Every variant compiled in (for tests).
+// Every variant this CPU can run, scalar first (for tests).
 std::span<const S8PointwiseKernels> s8_pointwise_variants();
 // taps[d] = s8_resize_tap(d, in_size, out_size, mode, scale_factor) for d < out_size.
 void s8_resize_taps(int in_size, int out_size, ResizeMode mode, float scale_factor,

@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-#include "kernels/conv2d.hpp"
+#include "kernels/conv2d_shape.hpp"
 #include "panonav/status.hpp"
 
 namespace panonav::kernels {

@@ -8,13 +8,12 @@ else()
   set(panonav_vision_jpeg mjpeg_decoder_disabled.cpp)
 endif()
 
-# SSE2 is baseline on x86-64: no run-time check is needed for it. The AVX2 files get their flags
-# alone and are called only where the CPU has AVX2; FMA stays off so that every variant rounds
-# alike and gives the same bits.
+# The AVX2 files get their flags alone and are called only for a kernels::Isa that includes AVX2
+# (kernels/dispatch.hpp, PANONAV_ISA); FMA stays off so that every variant rounds alike and
+# gives the same bits.
 set(panonav_vision_simd row_resize_passes__baseline.cpp)
 if(PANONAV_ARCH_X86)
-  list(APPEND panonav_vision_simd yuv_to_rgb__sse2.cpp yuv_to_rgb__avx2.cpp
-       row_resize_passes__avx2.cpp)
+  list(APPEND panonav_vision_simd yuv_to_rgb__avx2.cpp row_resize_passes__avx2.cpp)
   set_source_files_properties(yuv_to_rgb__avx2.cpp row_resize_passes__avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2")
 elseif(PANONAV_ARCH_ARM64)

@@ -16,7 +16,7 @@ struct Rgb8 {
   friend bool operator==(const Rgb8&, const Rgb8&) = default;
 };
 
-// The 14 FreDSNet classes in index order (FREDSNET_SPEC.md): <UNK>, beam, board, bookcase,
+// The 14 FreDSNet classes in index order (docs/FREDSNET.md): <UNK>, beam, board, bookcase,
 // ceiling, chair, clutter, column, door, floor, sofa, table, wall, window.
 inline constexpr int kFredsnetClassCount = 14;
 std::span<const Rgb8, kFredsnetClassCount> fredsnet_palette();

@@ -2,25 +2,22 @@
 #include "vision/jpeg_arena_memory.hpp"
 
 #include <cstring>
+#include <type_traits>
 
 #include <jerror.h>
 
 // The virtual array control blocks are opaque in jpeglib.h; each memory manager defines its own.
-struct jvirt_sarray_control {
-  JSAMPARRAY rows;  // all rows, realised at once
-  JDIMENSION samples_per_row;
+// Both kinds have the same fields (rows of samples or of DCT blocks), so one template serves.
+template <typename Row>
+struct VirtualArrayControl {
+  Row* rows;  // all rows, realised at once
+  JDIMENSION per_row;
   JDIMENSION num_rows;
   boolean pre_zero;
-  jvirt_sarray_control* next;
+  VirtualArrayControl* next;
 };
-
-struct jvirt_barray_control {
-  JBLOCKARRAY rows;
-  JDIMENSION blocks_per_row;
-  JDIMENSION num_rows;
-  boolean pre_zero;
-  jvirt_barray_control* next;
-};
+struct jvirt_sarray_control : VirtualArrayControl<JSAMPROW> {};
+struct jvirt_barray_control : VirtualArrayControl<JBLOCKROW> {};
 
 namespace panonav::vision::detail {
 namespace {
@@ -70,91 +67,98 @@ void* alloc_large(j_common_ptr cinfo, int pool_id, std::size_t bytes) {
   return take(cinfo, pool_id, bytes);
 }
 
-// One block: the row pointers, then the rows, each row rounded to the alignment.
-JSAMPARRAY alloc_sarray(j_common_ptr cinfo, int pool_id, JDIMENSION samples_per_row,
-                        JDIMENSION num_rows) {
-  const std::size_t row_bytes =
-      round_up(static_cast<std::size_t>(samples_per_row) * sizeof(JSAMPLE));
-  const std::size_t pointers = round_up(sizeof(JSAMPROW) * num_rows);
+// One block: the row pointers, then the rows, each row rounded to the alignment. Row is
+// JSAMPROW (samples) or JBLOCKROW (DCT coefficient blocks).
+template <typename Row>
+Row* alloc_rows(j_common_ptr cinfo, int pool_id, JDIMENSION per_row, JDIMENSION num_rows) {
+  using Element = std::remove_pointer_t<Row>;
+  const std::size_t row_bytes = round_up(static_cast<std::size_t>(per_row) * sizeof(Element));
+  const std::size_t pointers = round_up(sizeof(Row) * num_rows);
   auto* block = static_cast<unsigned char*>(take(cinfo, pool_id, pointers + row_bytes * num_rows));
-  auto* rows = reinterpret_cast<JSAMPARRAY>(block);
+  auto* rows = reinterpret_cast<Row*>(block);
   for (JDIMENSION r = 0; r < num_rows; ++r) {
-    rows[r] = reinterpret_cast<JSAMPROW>(block + pointers + row_bytes * r);
+    rows[r] = reinterpret_cast<Row>(block + pointers + row_bytes * r);
   }
   return rows;
+}
+
+JSAMPARRAY alloc_sarray(j_common_ptr cinfo, int pool_id, JDIMENSION samples_per_row,
+                        JDIMENSION num_rows) {
+  return alloc_rows<JSAMPROW>(cinfo, pool_id, samples_per_row, num_rows);
 }
 
 JBLOCKARRAY alloc_barray(j_common_ptr cinfo, int pool_id, JDIMENSION blocks_per_row,
                          JDIMENSION num_rows) {
-  const std::size_t row_bytes = round_up(static_cast<std::size_t>(blocks_per_row) * sizeof(JBLOCK));
-  const std::size_t pointers = round_up(sizeof(JBLOCKROW) * num_rows);
-  auto* block = static_cast<unsigned char*>(take(cinfo, pool_id, pointers + row_bytes * num_rows));
-  auto* rows = reinterpret_cast<JBLOCKARRAY>(block);
-  for (JDIMENSION r = 0; r < num_rows; ++r) {
-    rows[r] = reinterpret_cast<JBLOCKROW>(block + pointers + row_bytes * r);
-  }
-  return rows;
+  return alloc_rows<JBLOCKROW>(cinfo, pool_id, blocks_per_row, num_rows);
 }
 
 // Virtual arrays are whole in memory, so max_access (the stock manager's strip height) is moot.
+template <typename Control>
+Control* request_virtual(j_common_ptr cinfo, int pool_id, boolean pre_zero, JDIMENSION per_row,
+                         JDIMENSION num_rows, Control*& list) {
+  if (pool_id != JPOOL_IMAGE) ERREXIT1(cinfo, JERR_BAD_POOL_ID, pool_id);
+  auto* v = static_cast<Control*>(take(cinfo, pool_id, sizeof(Control)));
+  v->rows = nullptr;
+  v->per_row = per_row;
+  v->num_rows = num_rows;
+  v->pre_zero = pre_zero;
+  v->next = list;
+  list = v;
+  return v;
+}
+
 jvirt_sarray_ptr request_virt_sarray(j_common_ptr cinfo, int pool_id, boolean pre_zero,
                                      JDIMENSION samples_per_row, JDIMENSION num_rows,
                                      JDIMENSION /*max_access*/) {
-  if (pool_id != JPOOL_IMAGE) ERREXIT1(cinfo, JERR_BAD_POOL_ID, pool_id);
-  auto* v = static_cast<jvirt_sarray_control*>(take(cinfo, pool_id, sizeof(jvirt_sarray_control)));
-  *v = {nullptr, samples_per_row, num_rows, pre_zero, arena_of(cinfo)->sarrays};
-  arena_of(cinfo)->sarrays = v;
-  return v;
+  return request_virtual(cinfo, pool_id, pre_zero, samples_per_row, num_rows,
+                         arena_of(cinfo)->sarrays);
 }
 
 jvirt_barray_ptr request_virt_barray(j_common_ptr cinfo, int pool_id, boolean pre_zero,
                                      JDIMENSION blocks_per_row, JDIMENSION num_rows,
                                      JDIMENSION /*max_access*/) {
-  if (pool_id != JPOOL_IMAGE) ERREXIT1(cinfo, JERR_BAD_POOL_ID, pool_id);
-  auto* v = static_cast<jvirt_barray_control*>(take(cinfo, pool_id, sizeof(jvirt_barray_control)));
-  *v = {nullptr, blocks_per_row, num_rows, pre_zero, arena_of(cinfo)->barrays};
-  arena_of(cinfo)->barrays = v;
-  return v;
+  return request_virtual(cinfo, pool_id, pre_zero, blocks_per_row, num_rows,
+                         arena_of(cinfo)->barrays);
+}
+
+template <typename Control>
+void realize(j_common_ptr cinfo, Control* list) {
+  using Element = std::remove_pointer_t<std::remove_pointer_t<decltype(list->rows)>>;
+  for (Control* v = list; v != nullptr; v = static_cast<Control*>(v->next)) {
+    if (v->rows != nullptr) continue;
+    v->rows = alloc_rows<std::remove_pointer_t<decltype(v->rows)>>(cinfo, JPOOL_IMAGE, v->per_row,
+                                                                   v->num_rows);
+    if (v->pre_zero) {
+      for (JDIMENSION r = 0; r < v->num_rows; ++r) {
+        std::memset(v->rows[r], 0, static_cast<std::size_t>(v->per_row) * sizeof(Element));
+      }
+    }
+  }
 }
 
 void realize_virt_arrays(j_common_ptr cinfo) {
   JpegArenaMemory* m = arena_of(cinfo);
-  for (jvirt_sarray_control* v = m->sarrays; v != nullptr; v = v->next) {
-    if (v->rows != nullptr) continue;
-    v->rows = alloc_sarray(cinfo, JPOOL_IMAGE, v->samples_per_row, v->num_rows);
-    if (v->pre_zero) {
-      for (JDIMENSION r = 0; r < v->num_rows; ++r) {
-        std::memset(v->rows[r], 0, static_cast<std::size_t>(v->samples_per_row) * sizeof(JSAMPLE));
-      }
-    }
+  realize(cinfo, m->sarrays);
+  realize(cinfo, m->barrays);
+}
+
+template <typename Control>
+auto access_virtual(j_common_ptr cinfo, Control* v, JDIMENSION start_row, JDIMENSION num_rows) {
+  if (v->rows == nullptr) ERREXIT(cinfo, JERR_VIRTUAL_BUG);
+  if (start_row > v->num_rows || num_rows > v->num_rows - start_row) {
+    ERREXIT(cinfo, JERR_BAD_VIRTUAL_ACCESS);
   }
-  for (jvirt_barray_control* v = m->barrays; v != nullptr; v = v->next) {
-    if (v->rows != nullptr) continue;
-    v->rows = alloc_barray(cinfo, JPOOL_IMAGE, v->blocks_per_row, v->num_rows);
-    if (v->pre_zero) {
-      for (JDIMENSION r = 0; r < v->num_rows; ++r) {
-        std::memset(v->rows[r], 0, static_cast<std::size_t>(v->blocks_per_row) * sizeof(JBLOCK));
-      }
-    }
-  }
+  return v->rows + start_row;
 }
 
 JSAMPARRAY access_virt_sarray(j_common_ptr cinfo, jvirt_sarray_ptr v, JDIMENSION start_row,
                               JDIMENSION num_rows, boolean /*writable*/) {
-  if (v->rows == nullptr) ERREXIT(cinfo, JERR_VIRTUAL_BUG);
-  if (start_row > v->num_rows || num_rows > v->num_rows - start_row) {
-    ERREXIT(cinfo, JERR_BAD_VIRTUAL_ACCESS);
-  }
-  return v->rows + start_row;
+  return access_virtual(cinfo, v, start_row, num_rows);
 }
 
 JBLOCKARRAY access_virt_barray(j_common_ptr cinfo, jvirt_barray_ptr v, JDIMENSION start_row,
                                JDIMENSION num_rows, boolean /*writable*/) {
-  if (v->rows == nullptr) ERREXIT(cinfo, JERR_VIRTUAL_BUG);
-  if (start_row > v->num_rows || num_rows > v->num_rows - start_row) {
-    ERREXIT(cinfo, JERR_BAD_VIRTUAL_ACCESS);
-  }
-  return v->rows + start_row;
+  return access_virtual(cinfo, v, start_row, num_rows);
 }
 
 void free_pool(j_common_ptr cinfo, int pool_id) {

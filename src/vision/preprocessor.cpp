@@ -122,6 +122,9 @@ Status validate(const PreprocessOptions& o) {
   if (o.width <= 0 || o.height <= 0 || o.width > (1 << 15) || o.height > (1 << 15)) {
     return invalid_argument(name + ": frame size must be in [1, 32768]");
   }
+  if (o.isa && !kernels::isa_usable(*o.isa)) {
+    return unsupported(name + ": this CPU or build cannot run ISA " + kernels::isa_name(*o.isa));
+  }
   if ((o.format == PixelFormat::kYuyv || o.format == PixelFormat::kNv12) && o.width % 2 != 0) {
     return invalid_argument(name + ": width must be even (chroma is shared by pixel pairs)");
   }
@@ -195,7 +198,8 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
     p.min_frame_bytes_ = min_bytes(o.format, o.width, o.height, p.stride_);
   }
   p.coefficients_ = yuv_coefficients(o.yuv_range);
-  p.kernels_ = yuv_planar_kernels(p.coefficients_);
+  p.kernels_ =
+      o.isa ? yuv_planar_kernels(p.coefficients_, *o.isa) : yuv_planar_kernels(p.coefficients_);
 
   const MjpegDecoderOptions jpeg_options{o.width, o.height, o.allow_progressive_jpeg,
                                          dct_scale_denom(o)};
@@ -240,6 +244,7 @@ Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
   spec.filter_x = axis_filter(o.filter, resize_w, o.target_width);
   spec.filter_y = axis_filter(o.filter, resize_h, o.target_height);
   spec.planar = !o.fisheye && (o.format == PixelFormat::kYuyv || o.format == PixelFormat::kNv12);
+  spec.isa = o.isa;
   PANONAV_ASSIGN_OR_RETURN(RowResizer resizer, RowResizer::create(spec));
   p.resizer_ = std::move(resizer);
   return p;

@@ -59,6 +59,10 @@ struct PreprocessOptions {
   // scaled IDCT is a low-pass filter of its own, so the result is close to, but not the same
   // as, the full decode's (docs/CAMERA.md).
   bool mjpeg_dct_downscale = false;
+  // The instruction set of the conversion and resize loops, so that a caller with an ISA of its
+  // own (the engine's --isa) can use it here too; unset: kernels::selected_isa_or_scalar()
+  // (PANONAV_ISA, else the best this CPU runs). Every choice gives the same bytes.
+  std::optional<kernels::Isa> isa;
 };
 
 class Preprocessor {
@@ -81,8 +85,10 @@ class Preprocessor {
   // Bytes a raw frame must have at least: the last row may stop at its last pixel.
   std::size_t min_frame_bytes() const { return min_frame_bytes_; }
 
-  // The YUV row converters in use ("sse2", "scalar").
+  // The YUV row converters in use (yuv_planar_kernels(): "avx2", "neon", "scalar").
   const char* yuv_isa() const { return kernels_.isa; }
+  // The resize passes in use (row_resize_passes(): "avx2", "baseline").
+  const char* resize_isa() const { return resizer_.isa(); }
 
  private:
   PreprocessOptions options_;

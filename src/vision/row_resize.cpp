@@ -27,6 +27,10 @@ Result<RowResizer> RowResizer::create(const RowResizeSpec& s) {
   const int tx = detail::resize_tap_count(s.filter_x, s.src_width, s.dst_width);
   const int ty = detail::resize_tap_count(s.filter_y, s.src_height, s.dst_height);
   if (tx <= 0 || ty <= 0) return invalid_argument("resize: unknown filter");
+  if (s.isa && !kernels::isa_usable(*s.isa)) {
+    return unsupported(std::string("resize: this CPU or build cannot run ISA ") +
+                       kernels::isa_name(*s.isa));
+  }
   const std::size_t nx = static_cast<std::size_t>(s.dst_width) * static_cast<std::size_t>(tx);
   const std::size_t ny = static_cast<std::size_t>(s.dst_height) * static_cast<std::size_t>(ty);
   const std::size_t row_floats = static_cast<std::size_t>(s.src_width) * kRgbChannels;
@@ -67,7 +71,7 @@ Result<RowResizer> RowResizer::create(const RowResizeSpec& s) {
   r.channel_step_ = s.planar ? static_cast<std::size_t>(s.src_width) : 1;
   for (std::size_t i = 0; i < ny; ++i) yw[i] /= 255.0f;
   r.spec_ = s;
-  r.passes_ = detail::best_row_resize_passes();
+  r.passes_ = s.isa ? detail::row_resize_passes(*s.isa) : detail::best_row_resize_passes();
   r.x_ = {tx, xi, xw};
   r.y_ = {ty, yi, yw};
   r.acc_ = reinterpret_cast<float*>(base + acc);

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 #include "base/aligned_buffer.hpp"
 #include "panonav/status.hpp"
@@ -31,6 +32,9 @@ struct RowResizeSpec {
   // Source rows are three planes (src_width bytes of R, then G, then B) instead of interleaved
   // RGB; the output is interleaved either way.
   bool planar = false;
+  // The instruction set of the passes (row_resize_passes()); unset: the process's,
+  // kernels::selected_isa_or_scalar(). Every choice gives the same bits.
+  std::optional<kernels::Isa> isa;
 };
 
 // Makes source row `y` available: either returns a pointer to an existing row (an RGB24 frame)

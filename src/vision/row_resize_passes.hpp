@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "kernels/dispatch.hpp"
+
 namespace panonav::vision::detail {
 
 struct RowResizePasses {
@@ -22,7 +24,9 @@ RowResizePasses row_resize_passes__baseline();
 RowResizePasses row_resize_passes__avx2();  // call only where the CPU has AVX2
 #endif
 
-// AVX2 where the CPU has it, else the baseline build.
+// The AVX2 build for kAvx2 and kAvx512 (there is no wider one), else the baseline build.
+RowResizePasses row_resize_passes(kernels::Isa isa);
+// row_resize_passes() of the process's ISA (kernels::selected_isa_or_scalar(): PANONAV_ISA).
 RowResizePasses best_row_resize_passes();
 
 }  // namespace panonav::vision::detail

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Compiled with -mavx2 (no FMA, no contraction: see row_resize_passes.inc); called only after
-// best_row_resize_passes() has seen AVX2 on this CPU.
+// Compiled with -mavx2 (no FMA, no contraction: see row_resize_passes.inc); chosen only for a
+// kernels::Isa that includes AVX2, which dispatch.hpp has checked against the CPU.
 #include <cstddef>
 #include <cstdint>
 

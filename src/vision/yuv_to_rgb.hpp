@@ -21,6 +21,8 @@
 
 #include <cstdint>
 
+#include "kernels/dispatch.hpp"
+
 namespace panonav::vision {
 
 enum class YuvRange : std::uint8_t { kLimited, kFull };
@@ -48,22 +50,14 @@ void nv12_row_to_rgb(const std::uint8_t* y_row, const std::uint8_t* uv_row, int 
 // The same conversions writing three planes (R, G, B: `width` bytes each), the layout the
 // streaming resize takes from converted rows: every channel is then a contiguous run, which SIMD
 // stores directly without re-interleaving. __scalar is the reference; yuv_planar_kernels()
-// returns the fastest variant this CPU runs, which gives the same bytes.
+// returns the variant of the process's kernels::Isa, which gives the same bytes.
 void yuyv_row_to_planes__scalar(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
                                 std::uint8_t* r, std::uint8_t* g, std::uint8_t* b);
 void nv12_row_to_planes__scalar(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
                                 const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
                                 std::uint8_t* b);
-#if defined(__SSE2__)
-// SSE2 is part of x86-64, so these need no run-time check there.
-void yuyv_row_to_planes__sse2(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
-                              std::uint8_t* r, std::uint8_t* g, std::uint8_t* b);
-void nv12_row_to_planes__sse2(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
-                              const YuvCoefficients& c, std::uint8_t* r, std::uint8_t* g,
-                              std::uint8_t* b);
-#endif
 #if defined(__x86_64__) || defined(_M_X64)
-// AVX2, sixteen pixels per step; only where the CPU has AVX2.
+// AVX2, sixteen pixels per step; only for a kernels::Isa that includes AVX2.
 void yuyv_row_to_planes__avx2(const std::uint8_t* yuyv, int width, const YuvCoefficients& c,
                               std::uint8_t* r, std::uint8_t* g, std::uint8_t* b);
 void nv12_row_to_planes__avx2(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
@@ -88,7 +82,9 @@ struct YuvPlanarKernels {
 };
 
 // The SIMD kernels need every coefficient to fit int16 (b_u as b_u / 2 on doubled U'); both
-// ranges' do, and other sets get the scalar kernels.
+// ranges' do, and other sets get the scalar kernels. AVX2 serves kAvx2 and kAvx512, NEON kNeon,
+// and kScalar is the reference. Without `isa`: kernels::selected_isa_or_scalar() (PANONAV_ISA).
+YuvPlanarKernels yuv_planar_kernels(const YuvCoefficients& c, kernels::Isa isa);
 YuvPlanarKernels yuv_planar_kernels(const YuvCoefficients& c);
 
 }  // namespace panonav::vision

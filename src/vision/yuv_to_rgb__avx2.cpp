@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// yuv_to_rgb__sse2.cpp at twice the width: sixteen pixels per step. The 256-bit unpack, madd and
-// pack instructions work within each 128-bit half, so each half computes eight pixels exactly
-// as the SSE2 code does, and one permute at the end puts the two halves' bytes side by side.
-// Compiled with -mavx2; called only after yuv_planar_kernels() has seen AVX2 on this CPU.
+// YUV rows -> RGB planes with AVX2, sixteen pixels per step, in the same int32 arithmetic as the
+// scalar reference so the bytes are identical: each channel is one or two _mm256_madd_epi16 of
+// (luma, chroma) int16 pairs against (coefficient, coefficient) pairs, then the shift, and
+// saturating packs that clamp exactly as the reference's clamp to [0, 255]. The 256-bit unpack,
+// madd and pack instructions work within each 128-bit half, so each half computes eight pixels
+// and one permute at the end puts the two halves' bytes side by side.
+// Compiled with -mavx2; chosen by yuv_planar_kernels() only for a kernels::Isa with AVX2.
 #include <immintrin.h>
 
 #include "vision/yuv_to_rgb.hpp"
@@ -12,7 +15,10 @@ namespace {
 
 struct Consts {
   __m256i y_offset, c128, round, round16;
-  __m256i ys_rv, ys_ngu, ngv_one, ys_bu2;  // coefficient pairs, as in the SSE2 file
+  __m256i ys_rv;    // (y_scale, r_v) pairs
+  __m256i ys_ngu;   // (y_scale, -g_u)
+  __m256i ngv_one;  // (-g_v, 1), applied to (V', round)
+  __m256i ys_bu2;   // (y_scale, b_u / 2), applied to (Y', 2 U')
 };
 
 inline __m256i pair(std::int32_t lo, std::int32_t hi) {
@@ -71,7 +77,7 @@ void yuyv_row_to_planes__avx2(const std::uint8_t* yuyv, int width, const YuvCoef
     const __m256i s = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(yuyv + 2 * x));
     convert16(_mm256_and_si256(s, low_bytes), _mm256_srli_epi16(s, 8), k, r + x, g + x, b + x);
   }
-  if (x < width) yuyv_row_to_planes__sse2(yuyv + 2 * x, width - x, c, r + x, g + x, b + x);
+  if (x < width) yuyv_row_to_planes__scalar(yuyv + 2 * x, width - x, c, r + x, g + x, b + x);
 }
 
 void nv12_row_to_planes__avx2(const std::uint8_t* y_row, const std::uint8_t* uv_row, int width,
@@ -86,7 +92,8 @@ void nv12_row_to_planes__avx2(const std::uint8_t* y_row, const std::uint8_t* uv_
         _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(uv_row + x)));
     convert16(y, uv, k, r + x, g + x, b + x);
   }
-  if (x < width) nv12_row_to_planes__sse2(y_row + x, uv_row + x, width - x, c, r + x, g + x, b + x);
+  if (x < width)
+    nv12_row_to_planes__scalar(y_row + x, uv_row + x, width - x, c, r + x, g + x, b + x);
 }
 
 }  // namespace panonav::vision

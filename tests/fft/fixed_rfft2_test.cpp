@@ -9,6 +9,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "common/alloc_counter.hpp"
 #include "dft_reference.hpp"
 #include "fft/fixed_rfft2.hpp"
+#include "kernels/dispatch.hpp"
 #include "kernels/s8_requant.hpp"
 
 namespace panonav::fft {
@@ -345,6 +347,36 @@ TEST(FixedRfft2, ChannelSlicesAndBlocksGiveTheSameBits) {
         EXPECT_EQ(v, 0x5a5a5a5a);  // nothing outside the slice is written
       }
     }
+  }
+}
+
+// init() takes its stage loops from kernels::selected_isa() (PANONAV_ISA), like the engine's
+// kernels; every ISA this CPU runs, scalar included, gives the same bits both ways.
+TEST(FixedRfft2, EveryIsaGivesTheSameBits) {
+  const int h = 16, w = 32, c = 70;
+  std::mt19937 rng(15);
+  std::uniform_int_distribution<int> u(-128, 127);
+  std::vector<std::int8_t> q(static_cast<std::size_t>(h) * w * c);
+  for (auto& v : q) v = static_cast<std::int8_t>(u(rng));
+  const char* old = std::getenv("PANONAV_ISA");
+  const std::string saved = old != nullptr ? old : "";
+  setenv("PANONAV_ISA", "scalar", 1);
+  const Plan reference = make_plan(h, w);
+  const auto want_spec = run_forward(reference, q, c, -7);
+  std::vector<std::int32_t> halved = want_spec;
+  for (auto& v : halved) v /= 8;
+  const auto want_back = run_inverse(reference, halved, c);
+  for (kernels::Isa isa : kernels::usable_isas()) {
+    SCOPED_TRACE(kernels::isa_name(isa));
+    setenv("PANONAV_ISA", kernels::isa_name(isa), 1);
+    const Plan p = make_plan(h, w);
+    EXPECT_EQ(run_forward(p, q, c, -7), want_spec);
+    EXPECT_EQ(run_inverse(p, halved, c), want_back);
+  }
+  if (old != nullptr) {
+    setenv("PANONAV_ISA", saved.c_str(), 1);
+  } else {
+    unsetenv("PANONAV_ISA");
   }
 }
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/conv2d.hpp"
+#include "kernels/f32_conv2d.hpp"
 
 namespace panonav::kernels::testing {
 

@@ -13,6 +13,7 @@
 #include "conv2d_test_util.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/f32_conv2d.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 
 namespace {
 std::atomic<long> g_news{0};

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "conv2d_test_util.hpp"
-#include "kernels/conv2d.hpp"
+#include "kernels/f32_conv2d.hpp"
 
 namespace panonav::kernels {
 namespace {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Every micro-kernel of every usable ISA against the reference, through the public packed API.
-#include "kernels/f32_conv2d.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include "base/aligned_buffer.hpp"
 #include "base/thread_pool.hpp"
 #include "conv2d_test_util.hpp"
-#include "kernels/conv2d.hpp"
 #include "kernels/dispatch.hpp"
+#include "kernels/f32_conv2d.hpp"
 
 namespace panonav::kernels {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 
 namespace panonav::kernels {
 namespace {

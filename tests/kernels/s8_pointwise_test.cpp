@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 #include "kernels/s8_pointwise.hpp"
 #include "kernels/s8_requant.hpp"
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/conv2d.hpp"
+#include "kernels/f32_conv2d.hpp"
 #include "kernels/s8_conv2d.hpp"
 #include "kernels/s8_requant.hpp"
 

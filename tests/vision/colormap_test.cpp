@@ -12,7 +12,7 @@
 namespace panonav::vision {
 namespace {
 
-// Typed again from FREDSNET_SPEC.md ("Colours the authors use for display").
+// Typed again from docs/FREDSNET.md ("Classes and display colours").
 const Rgb8 kSpecColours[14] = {{0, 0, 0},       {100, 0, 0},     {0, 0, 100},     {255, 0, 0},
                                {123, 123, 255}, {255, 123, 123}, {200, 200, 200}, {0, 100, 0},
                                {100, 220, 100}, {123, 255, 123}, {0, 0, 255},     {0, 255, 0},

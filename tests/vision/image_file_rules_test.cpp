@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "replay/file_bytes.hpp"
-#include "replay/image_file.hpp"
+#include "codecs/file_bytes.hpp"
+#include "codecs/image_file.hpp"
 #include "scratch_dir.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 namespace {
 
 using testing::ScratchDir;
@@ -160,4 +160,4 @@ TEST(ImageFileRules, AFailedWriteLeavesTheOldFileAndNoTemporary) {
 }
 
 }  // namespace
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

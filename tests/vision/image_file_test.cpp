@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "replay/image_file.hpp"
+#include "codecs/image_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "codecs/file_bytes.hpp"
+#include "codecs/npy_file.hpp"
 #include "fixture_path.hpp"
-#include "replay/file_bytes.hpp"
-#include "replay/npy_file.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 namespace {
 
 using panonav::testing::vision_fixture;
@@ -284,4 +284,4 @@ TEST(RealPanoramas, DecodeToTheirListedSizes) {
 }
 
 }  // namespace
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

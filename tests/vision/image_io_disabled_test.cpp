@@ -2,9 +2,9 @@
 // Built only with PANONAV_WITH_IMAGE_IO=OFF: the image API still links and says why it fails.
 #include <gtest/gtest.h>
 
-#include "replay/image_file.hpp"
+#include "codecs/image_file.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 namespace {
 
 TEST(ImageIoDisabled, EveryCallIsUnsupportedAndSaysWhy) {
@@ -19,4 +19,4 @@ TEST(ImageIoDisabled, EveryCallIsUnsupportedAndSaysWhy) {
 }
 
 }  // namespace
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

@@ -13,12 +13,12 @@
 #include <fstream>
 #include <string>
 
+#include "codecs/image_file.hpp"
 #include "crafted_images.hpp"
 #include "fixture_path.hpp"
-#include "replay/image_file.hpp"
 #include "vision/mjpeg_decoder.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 namespace {
 
 using testing::Bytes;
@@ -204,4 +204,4 @@ TEST(ImageSizeLimits, ProgressiveScansAreBounded) {
 }
 
 }  // namespace
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "codecs/file_bytes.hpp"
+#include "codecs/image_file.hpp"
 #include "crafted_images.hpp"
 #include "fixture_path.hpp"
-#include "replay/file_bytes.hpp"
-#include "replay/image_file.hpp"
 #include "vision/mjpeg_decoder.hpp"
 
 namespace panonav {
@@ -102,10 +102,10 @@ TEST(JpegDamage, FileDecoderRefusesDamagedDataNamingTheFile) {
   for (const Damage& d : kFileDamage) {
     SCOPED_TRACE(std::string(d.fixture) + ": " + d.what);
     const Bytes good = testing::file_bytes(vision_fixture(d.fixture));
-    ASSERT_TRUE(replay::decode_image(good, d.fixture).is_ok());
+    ASSERT_TRUE(codecs::decode_image(good, d.fixture).is_ok());
     const std::string path = ::testing::TempDir() + "damaged.jpg";
-    ASSERT_TRUE(replay::write_file_bytes(path, d.apply(good)).is_ok());
-    const Result<vision::RgbImage> r = replay::read_image_file(path);
+    ASSERT_TRUE(codecs::write_file_bytes(path, d.apply(good)).is_ok());
+    const Result<vision::RgbImage> r = codecs::read_image_file(path);
     std::remove(path.c_str());
     ASSERT_EQ(r.status().code(), StatusCode::kDataLoss) << r.status().to_string();
     EXPECT_EQ(r.status().message().rfind(path + ": corrupt JPEG: ", 0), 0u) << r.status().message();
@@ -171,8 +171,8 @@ TEST(JpegDamage, HarmlessWarningsDecodeToTheSamePixels) {
     for (const char* name : {"jpeg/color420.jpg", "jpeg/gray.jpg"}) {
       SCOPED_TRACE(name);
       const Bytes good = testing::file_bytes(vision_fixture(name));
-      const Result<vision::RgbImage> want = replay::decode_image(good, name);
-      const Result<vision::RgbImage> got = replay::decode_image(quirk(good), name);
+      const Result<vision::RgbImage> want = codecs::decode_image(good, name);
+      const Result<vision::RgbImage> got = codecs::decode_image(quirk(good), name);
       ASSERT_TRUE(want.is_ok());
       ASSERT_TRUE(got.is_ok()) << got.status().to_string();
       ASSERT_EQ(got->row_stride() * static_cast<std::size_t>(got->height()),

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "replay/npy_file.hpp"
+#include "codecs/npy_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "codecs/file_bytes.hpp"
 #include "fixture_path.hpp"
-#include "replay/file_bytes.hpp"
 #include "scratch_dir.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 namespace {
 
 using panonav::testing::vision_fixture;
@@ -289,4 +289,4 @@ TEST(NpyFileRules, AnExistingFileIsReplacedAtomically) {
 }
 
 }  // namespace
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

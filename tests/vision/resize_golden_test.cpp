@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "codecs/npy_file.hpp"
 #include "fixture_path.hpp"
-#include "replay/npy_file.hpp"
 #include "vision/resize.hpp"
 
 namespace panonav::vision {
@@ -50,13 +50,13 @@ TEST(ResizeGolden, MatchesTorchWithin1e5) {
   int overshooting = 0;
   for (const GoldenCase& c : cases) {
     SCOPED_TRACE(c.golden);
-    Result<replay::NpyArray> src = replay::read_npy(vision_fixture("resize/" + c.source));
-    Result<replay::NpyArray> want = replay::read_npy(vision_fixture("resize/" + c.golden));
+    Result<codecs::NpyArray> src = codecs::read_npy(vision_fixture("resize/" + c.source));
+    Result<codecs::NpyArray> want = codecs::read_npy(vision_fixture("resize/" + c.golden));
     ASSERT_TRUE(src.is_ok()) << src.status().to_string();
     ASSERT_TRUE(want.is_ok()) << want.status().to_string();
-    ASSERT_EQ(src->dtype, replay::NpyDtype::kUint8);
+    ASSERT_EQ(src->dtype, codecs::NpyDtype::kUint8);
     ASSERT_EQ(src->shape.size(), 3u);
-    ASSERT_EQ(want->dtype, replay::NpyDtype::kFloat32);
+    ASSERT_EQ(want->dtype, codecs::NpyDtype::kFloat32);
     ASSERT_EQ(want->shape, (std::vector<std::size_t>{static_cast<std::size_t>(c.dst_height),
                                                      static_cast<std::size_t>(c.dst_width), 3}));
     const int sh = static_cast<int>(src->shape[0]);

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
-// Every YUV row converter against the scalar reference, byte for byte: the SIMD variants this
-// CPU runs, over widths that exercise their remainders, random samples that hit every clamp,
+// Every YUV row converter against the scalar reference, byte for byte: the variant of every ISA
+// this CPU runs, over widths that exercise their remainders, random samples that hit every clamp,
 // and both ranges; and the planar reference against the interleaved one.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "kernels/dispatch.hpp"
+#include "vision/preprocessor.hpp"
 #include "vision/row_resize_passes.hpp"
 #include "vision/yuv_to_rgb.hpp"
 
@@ -29,19 +32,87 @@ struct Variant {
 
 std::vector<Variant> variants(const YuvCoefficients& c) {
   std::vector<Variant> v;
-#if defined(__SSE2__)
-  v.push_back({"sse2", {"sse2", yuyv_row_to_planes__sse2, nv12_row_to_planes__sse2}});
-#endif
-#if defined(__x86_64__) || defined(_M_X64)
-  if (__builtin_cpu_supports("avx2")) {
-    v.push_back({"avx2", {"avx2", yuyv_row_to_planes__avx2, nv12_row_to_planes__avx2}});
+  for (kernels::Isa isa : kernels::usable_isas()) {
+    v.push_back({kernels::isa_name(isa), yuv_planar_kernels(c, isa)});
   }
-#endif
-#if defined(__aarch64__)
-  v.push_back({"neon", {"neon", yuyv_row_to_planes__neon, nv12_row_to_planes__neon}});
-#endif
   v.push_back({"selected", yuv_planar_kernels(c)});
   return v;
+}
+
+// Sets PANONAV_ISA for one scope and puts the previous value back.
+class ScopedIsaEnv {
+ public:
+  explicit ScopedIsaEnv(const char* value) {
+    const char* old = std::getenv("PANONAV_ISA");
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    setenv("PANONAV_ISA", value, 1);
+  }
+  ~ScopedIsaEnv() {
+    if (had_) {
+      setenv("PANONAV_ISA", old_.c_str(), 1);
+    } else {
+      unsetenv("PANONAV_ISA");
+    }
+  }
+  ScopedIsaEnv(const ScopedIsaEnv&) = delete;
+  ScopedIsaEnv& operator=(const ScopedIsaEnv&) = delete;
+
+ private:
+  bool had_ = false;
+  std::string old_;
+};
+
+// The camera-frame paths take their ISA from kernels::selected_isa() as the engine does, so
+// PANONAV_ISA=scalar runs the reference loops there too (and an ISA the CPU lacks is never run).
+TEST(VisionIsa, PanonavIsaScalarSelectsTheReferenceLoops) {
+  const YuvCoefficients c = yuv_coefficients(YuvRange::kLimited);
+  {
+    ScopedIsaEnv env("scalar");
+    EXPECT_STREQ(yuv_planar_kernels(c).isa, "scalar");
+    EXPECT_STREQ(detail::best_row_resize_passes().isa, "baseline");
+  }
+  {
+    ScopedIsaEnv env("no-such-isa");
+    EXPECT_STREQ(yuv_planar_kernels(c).isa, "scalar");
+    EXPECT_STREQ(detail::best_row_resize_passes().isa, "baseline");
+  }
+  for (kernels::Isa isa : kernels::usable_isas()) {
+    ScopedIsaEnv env(kernels::isa_name(isa));
+    SCOPED_TRACE(kernels::isa_name(isa));
+    EXPECT_STREQ(yuv_planar_kernels(c).isa, yuv_planar_kernels(c, isa).isa);
+    EXPECT_STREQ(detail::best_row_resize_passes().isa, detail::row_resize_passes(isa).isa);
+  }
+}
+
+// A caller with an ISA of its own (the engine's --isa) passes it to the preprocessor, which
+// then uses it for both the conversion and the resize, and refuses one this CPU cannot run.
+TEST(VisionIsa, PreprocessorTakesTheCallersIsa) {
+  PreprocessOptions o;
+  o.format = PixelFormat::kYuyv;
+  o.width = 64;
+  o.height = 32;
+  o.target_width = 32;
+  o.target_height = 16;
+  for (kernels::Isa isa : kernels::usable_isas()) {
+    SCOPED_TRACE(kernels::isa_name(isa));
+    o.isa = isa;
+    Result<Preprocessor> p = Preprocessor::create(o);
+    ASSERT_TRUE(p.is_ok()) << p.status().to_string();
+    const YuvCoefficients c = yuv_coefficients(o.yuv_range);
+    EXPECT_STREQ(p->yuv_isa(), yuv_planar_kernels(c, isa).isa);
+    EXPECT_STREQ(p->resize_isa(), detail::row_resize_passes(isa).isa);
+  }
+  o.isa = kernels::Isa::kScalar;
+  Result<Preprocessor> scalar = Preprocessor::create(o);
+  ASSERT_TRUE(scalar.is_ok());
+  EXPECT_STREQ(scalar->yuv_isa(), "scalar");
+  EXPECT_STREQ(scalar->resize_isa(), "baseline");
+  for (kernels::Isa isa : {kernels::Isa::kAvx2, kernels::Isa::kAvx512, kernels::Isa::kNeon}) {
+    if (kernels::isa_usable(isa)) continue;
+    o.isa = isa;
+    EXPECT_FALSE(Preprocessor::create(o).is_ok()) << kernels::isa_name(isa);
+  }
 }
 
 TEST(YuvSimd, EveryVariantGivesTheReferenceBytes) {
@@ -88,9 +159,7 @@ TEST(YuvSimd, EveryVariantGivesTheReferenceBytes) {
 TEST(RowResizePasses, EveryVariantGivesTheBaselineBits) {
   const detail::RowResizePasses base = detail::row_resize_passes__baseline();
   std::vector<detail::RowResizePasses> others = {detail::best_row_resize_passes()};
-#if defined(__x86_64__) || defined(_M_X64)
-  if (__builtin_cpu_supports("avx2")) others.push_back(detail::row_resize_passes__avx2());
-#endif
+  for (kernels::Isa isa : kernels::usable_isas()) others.push_back(detail::row_resize_passes(isa));
   const std::size_t n = 3 * 101;
   std::vector<std::vector<std::uint8_t>> rows;
   for (unsigned k = 0; k < 9; ++k) rows.push_back(random_bytes(n, 100 + k));

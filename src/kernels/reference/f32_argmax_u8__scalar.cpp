@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 
 namespace panonav::kernels {
 

@@ -3,19 +3,10 @@
 // every fast variant has one obvious thing to agree with.
 #include <cstddef>
 
-#include "kernels/conv2d.hpp"
+#include "kernels/f32_conv2d.hpp"
 
 namespace panonav::kernels {
 namespace {
-
-// Maps a padded coordinate to the source index, or -1 for a zero-padding position. Circular
-// padding wraps any distance (a pad larger than the axis wraps more than once).
-int source_index(int i, int n, Padding padding) {
-  if (i >= 0 && i < n) return i;
-  if (padding == Padding::kZero) return -1;
-  const int r = i % n;
-  return r < 0 ? r + n : r;
-}
 
 float activate(float v, Activation act, const float* slopes, int co) {
   switch (act) {
@@ -44,9 +35,9 @@ void f32_conv2d__scalar(const Conv2dParams& params, const Conv2dArgs& args, int 
         float acc = args.accumulate ? out[co] : 0.0f;
         acc += params.bias != nullptr ? params.bias[co] : 0.0f;
         for (int ky = 0; ky < s.kh; ++ky) {
-          const int iy = source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
+          const int iy = conv2d_source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
           for (int kx = 0; kx < s.kw; ++kx) {
-            const int ix = source_index(ox * s.stride - s.pad + kx, s.in_w, s.padding);
+            const int ix = conv2d_source_index(ox * s.stride - s.pad + kx, s.in_w, s.padding);
             if (iy < 0 || ix < 0) continue;  // zero padding contributes nothing
             const float* x =
                 args.in + (static_cast<std::size_t>(iy) * s.in_w + ix) * args.in_pixel_stride;

@@ -1,27 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <limits>
 
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
+#include "kernels/reference/pointwise_rows.hpp"
 
 namespace panonav::kernels {
 
 void f32_maxpool3x3s2p1__scalar(const F32View& in, const F32View& out, int row_begin, int row_end) {
-  for (int y = row_begin; y < row_end; ++y) {
-    for (int x = 0; x < out.w; ++x) {
-      float* o = out.at(y, x);
-      for (int c = 0; c < out.c; ++c) o[c] = -std::numeric_limits<float>::infinity();
-      for (int ky = 0; ky < 3; ++ky) {
-        const int iy = 2 * y - 1 + ky;
-        if (iy < 0 || iy >= in.h) continue;
-        for (int kx = 0; kx < 3; ++kx) {
-          const int ix = 2 * x - 1 + kx;
-          if (ix < 0 || ix >= in.w) continue;
-          const float* v = in.at(iy, ix);
-          for (int c = 0; c < out.c; ++c) o[c] = v[c] > o[c] ? v[c] : o[c];
-        }
-      }
-    }
-  }
+  maxpool3x3s2p1_rows(in, out, -std::numeric_limits<float>::infinity(), row_begin, row_end);
 }
 
 }  // namespace panonav::kernels

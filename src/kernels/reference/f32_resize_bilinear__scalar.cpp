@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+#include "kernels/f32_pointwise.hpp"
 #include "kernels/f32_resize_body.hpp"
-#include "kernels/pointwise.hpp"
 
 namespace panonav::kernels {
 namespace {
@@ -43,40 +43,6 @@ void f32_resize_bilinear__scalar(const F32View& in, const F32View& out, const Re
 void f32_resize_sum__scalar(const F32View* in, const float* scales, int n, const F32View& out,
                             int row_begin, int row_end) {
   body_resize_sum_rows(in, scales, n, out, row_begin, row_end);
-}
-
-#if defined(__x86_64__)
-void f32_resize_sum__avx512(const F32View* in, const float* scales, int n, const F32View& out,
-                            int row_begin, int row_end);
-#endif
-
-namespace {
-
-const F32ResizeSumKernel kResizeSumVariants[] = {
-    {"scalar", f32_resize_sum__scalar},
-#if defined(__x86_64__)
-    {"avx512", f32_resize_sum__avx512},
-#endif
-};
-
-bool avx512_usable() {
-#if defined(__x86_64__)
-  static const bool ok = __builtin_cpu_supports("avx512f");
-  return ok;
-#else
-  return false;
-#endif
-}
-
-}  // namespace
-
-const F32ResizeSumKernel& f32_resize_sum_kernel(bool avx512) {
-  return avx512 && avx512_usable() ? kResizeSumVariants[1] : kResizeSumVariants[0];
-}
-
-int f32_resize_sum_variants(const F32ResizeSumKernel** out) {
-  *out = kResizeSumVariants;
-  return avx512_usable() ? 2 : 1;
 }
 
 }  // namespace panonav::kernels

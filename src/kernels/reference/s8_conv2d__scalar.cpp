@@ -10,18 +10,6 @@
 #include "kernels/s8_conv2d.hpp"
 
 namespace panonav::kernels {
-namespace {
-
-// Source index of padded coordinate i, or -1 for a zero-padding position; circular padding
-// wraps any distance, exactly as f32_conv2d__scalar does.
-int source_index(int i, int n, Padding padding) {
-  if (i >= 0 && i < n) return i;
-  if (padding == Padding::kZero) return -1;
-  const int r = i % n;
-  return r < 0 ? r + n : r;
-}
-
-}  // namespace
 
 void s8_conv2d__scalar(const S8Conv2dParams& params, const S8Conv2dArgs& args, int row_begin,
                        int row_end) {
@@ -34,9 +22,9 @@ void s8_conv2d__scalar(const S8Conv2dParams& params, const S8Conv2dArgs& args, i
       for (int co = 0; co < s.cout; ++co) {
         std::int64_t acc = params.bias != nullptr ? params.bias[co] : 0;
         for (int ky = 0; ky < s.kh; ++ky) {
-          const int iy = source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
+          const int iy = conv2d_source_index(oy * s.stride - s.pad + ky, s.in_h, s.padding);
           for (int kx = 0; kx < s.kw; ++kx) {
-            const int ix = source_index(ox * s.stride - s.pad + kx, s.in_w, s.padding);
+            const int ix = conv2d_source_index(ox * s.stride - s.pad + kx, s.in_w, s.padding);
             if (iy < 0 || ix < 0) continue;  // x == z there: w * (x - z) == 0
             const std::int8_t* x =
                 args.in + (static_cast<std::size_t>(iy) * s.in_w + ix) * args.in_pixel_stride;

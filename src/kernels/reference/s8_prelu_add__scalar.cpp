@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "kernels/reference/pointwise_rows.hpp"
 #include "kernels/s8_pointwise.hpp"
 #include "kernels/s8_requant.hpp"
 
@@ -41,22 +42,15 @@ Status s8_prelu_add_params(float a_scale, std::int32_t a_zp, const float* slopes
 
 void s8_prelu_add__scalar(const S8View& a, const S8View& b, const S8View& out,
                           const S8PreluAddParams& p, int row_begin, int row_end) {
-  for (int y = row_begin; y < row_end; ++y) {
-    for (int x = 0; x < out.w; ++x) {
-      const std::int8_t* pa = a.at(y, x);
-      const std::int8_t* pb = b.at(y, x);
-      std::int8_t* po = out.at(y, x);
-      for (int c = 0; c < out.c; ++c) {
-        const std::int64_t da = pa[c] - p.a_zero_point;
-        const std::int64_t ma = da < 0 ? p.a_neg_multiplier[c] : p.a_multiplier;
-        const std::int64_t sum = da * ma + std::int64_t{pb[c] - p.b_zero_point} * p.b_multiplier;
-        std::int64_t v = s8_rounding_rshift(sum, p.rshift) + p.out_zero_point;
-        if (v < -128) v = -128;
-        if (v > 127) v = 127;
-        po[c] = static_cast<std::int8_t>(v);
-      }
-    }
-  }
+  binary_rows(a, b, out, row_begin, row_end, [&p](std::int8_t va, std::int8_t vb, int c) {
+    const std::int64_t da = va - p.a_zero_point;
+    const std::int64_t ma = da < 0 ? p.a_neg_multiplier[c] : p.a_multiplier;
+    const std::int64_t sum = da * ma + std::int64_t{vb - p.b_zero_point} * p.b_multiplier;
+    std::int64_t v = s8_rounding_rshift(sum, p.rshift) + p.out_zero_point;
+    if (v < -128) v = -128;
+    if (v > 127) v = 127;
+    return static_cast<std::int8_t>(v);
+  });
 }
 
 }  // namespace panonav::kernels

@@ -3,13 +3,7 @@
 // -mavx512vnni; run only where dispatch found all four). vpdpbusd multiplies unsigned by
 // signed bytes and adds four products into an int32 lane with no intermediate saturation, so
 // inputs are read as x + 128 (x ^ 0x80) and packing folds -(z + 128) * sum(w) into the bias.
-// GCC 12 reports its own unmasked AVX-512 intrinsics (which start from _mm512_undefined) as
-// using uninitialized values once inlined here; the warning is false, so it is off for this
-// file alone.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+#include "kernels/x86/avx512_false_uninitialized.hpp"  // first: see there
 
 #include <immintrin.h>
 

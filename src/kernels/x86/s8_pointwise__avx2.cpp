@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// The int8 pointwise loops of s8_pointwise_body.hpp compiled for AVX2 (integer only: the taps
-// come precomputed, so no float is computed here and the bits equal the references').
+// The int8 pointwise loops of s8_pointwise_body.hpp compiled for AVX2. The tapped loops are
+// integer only (the taps come precomputed); quantise, dequantise and normalise compute floats,
+// each operation rounded as in the references (contraction off), so the bits equal theirs.
 #include "kernels/s8_pointwise_body.hpp"
 
 namespace panonav::kernels {

@@ -1,14 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // The int8 pointwise loops of s8_pointwise_body.hpp compiled for AVX-512 (F, BW, VL, DQ), and
-// hand-written AVX-512 loops where the compiler's vectorisation of the body is poor (integer
-// only: the taps come precomputed, so no float is computed here and the bits equal the
-// references').
-// GCC 12's AVX-512 intrinsics start their results from _mm512_undefined_*(), which it then
-// reports as used uninitialized once inlined; the warning is false, so it is off in this file.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+// hand-written AVX-512 loops where the compiler's vectorisation of the body is poor. The tapped
+// loops are integer only (the taps come precomputed); quantise, dequantise and normalise compute
+// floats, each operation rounded as in the references (contraction off), so the bits equal the
+// references'.
+#include "kernels/x86/avx512_false_uninitialized.hpp"  // first: see there
 
 #include <immintrin.h>
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// The portable build of the tapped int8 pointwise loops, the tap tables and the choice of
-// variant by ISA.
+// The int8 pointwise table of each kernels::Isa: the portable build of the tapped loops
+// (s8_pointwise_body.hpp) for kScalar, the per-ISA files for the others, and the tap tables.
 #include <span>
 
 #include "kernels/s8_pointwise.hpp"
@@ -71,15 +71,11 @@ const S8PointwiseKernels kVariants[] = {
 
 }  // namespace
 
+// The AVX-512 file also uses BW, VL and DQ: Isa::kAvx512 includes them (dispatch.hpp), so the
+// ISA alone decides and no CPU check is made here.
 const S8PointwiseKernels& s8_pointwise_kernels(Isa isa) {
 #if defined(__x86_64__)
-  // The AVX-512 build also uses BW, VL and DQ, which every AVX-512 server core since Skylake
-  // has; without them the AVX2 build is used.
-  static const bool full512 = __builtin_cpu_supports("avx512bw") &&
-                              __builtin_cpu_supports("avx512vl") &&
-                              __builtin_cpu_supports("avx512dq");
-  if (isa == Isa::kAvx512 && full512) return kVariants[2];
-  if (isa == Isa::kAvx512) return kVariants[1];
+  if (isa == Isa::kAvx512) return kVariants[2];
   if (isa == Isa::kAvx2) return kVariants[1];
 #endif
   (void)isa;
@@ -88,13 +84,10 @@ const S8PointwiseKernels& s8_pointwise_kernels(Isa isa) {
 
 std::span<const S8PointwiseKernels> s8_pointwise_variants() {
 #if defined(__x86_64__)
-  // Only those this CPU can run.
+  // kVariants is in the order kScalar, kAvx2, kAvx512, and each ISA implies the one before.
   std::size_t n = 1;
-  if (__builtin_cpu_supports("avx2")) n = 2;
-  if (n == 2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq")) {
-    n = 3;
-  }
+  if (isa_usable(Isa::kAvx2)) n = 2;
+  if (isa_usable(Isa::kAvx512)) n = 3;
   return std::span<const S8PointwiseKernels>(kVariants, n);
 #else
   return kVariants;
