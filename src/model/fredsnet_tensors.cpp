@@ -1,23 +1,28 @@
 // SPDX-License-Identifier: Apache-2.0
-// The tensor list of MODEL_FORMAT.md: the published PyTorch names and shapes of exactly the
-// parameters the forward pass reads. Order follows the forward pass (backbone, encoder,
-// decoder, semantic head, depth head); inside a module it follows PyTorch's registration
-// order, which is also the order of the module's state_dict.
+// The tensor list of docs/MODEL_FORMAT.md: the published PyTorch names and shapes of exactly
+// the parameters the forward pass reads. It is derived from the one topology walk the engine's
+// graphs also come from (model/fredsnet_topology.hpp), so the order follows the forward pass;
+// inside a module it follows PyTorch's registration order, which is also the order of the
+// module's state_dict.
+#include <array>
 #include <set>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "model/fredsnet_topology.hpp"
 #include "panonav/model.hpp"
 
 namespace panonav {
 namespace {
 
-enum class Act : std::uint8_t { kNone, kRelu, kPrelu };
+using Act = FredsnetAct;
 
 class TensorList {
  public:
+  explicit TensorList(const FredsnetConfig& cfg) : cfg_(cfg) {}
+
   void add(std::string name, std::vector<std::int64_t> shape) {
     out_.push_back(TensorSpec{std::move(name), std::move(shape)});
   }
@@ -73,95 +78,71 @@ class TensorList {
     add(p + ".bnaf2.1.weight", {h});
   }
 
-  void fourier_block(const std::string& p, std::int64_t c) { fast_fc(p + ".block.0", c); }
+  // The visitor of walk_fredsnet (model/fredsnet_topology.hpp): values are channel counts,
+  // and each block adds its module's parameters in state_dict order.
+  using Value = std::int64_t;
+  Result<std::int64_t> input() { return std::int64_t{3}; }
 
-  void backbone(const FredsnetConfig& cfg) {
-    const std::string p = "feature_extractor.encoder.";
-    const bool bottleneck = cfg.backbone == Backbone::kResNet50;
-    const int blocks18[4] = {2, 2, 2, 2};
-    const int blocks34[4] = {3, 4, 6, 3};
-    const int* blocks = cfg.backbone == Backbone::kResNet18 ? blocks18 : blocks34;
-    const std::int64_t e = cfg.expansion();
-
-    add(p + "conv1.weight", {cfg.stem_width, 3, 7, 7});
-    batch_norm(p + "bn1", cfg.stem_width);
-    std::int64_t in = cfg.stem_width;
-    for (int s = 0; s < 4; ++s) {
-      const std::int64_t planes = cfg.stage_planes[static_cast<std::size_t>(s)];
-      const std::int64_t out = planes * e;
-      for (int b = 0; b < blocks[s]; ++b) {
-        const std::string q = p + "layer" + std::to_string(s + 1) + "." + std::to_string(b) + ".";
-        const bool strided = s > 0 && b == 0;
-        if (bottleneck) {
-          add(q + "conv1.weight", {planes, in, 1, 1});
-          batch_norm(q + "bn1", planes);
-          add(q + "conv2.weight", {planes, planes, 3, 3});
-          batch_norm(q + "bn2", planes);
-          add(q + "conv3.weight", {out, planes, 1, 1});
-          batch_norm(q + "bn3", out);
-        } else {
-          add(q + "conv1.weight", {planes, in, 3, 3});
-          batch_norm(q + "bn1", planes);
-          add(q + "conv2.weight", {planes, planes, 3, 3});
-          batch_norm(q + "bn2", planes);
-        }
-        if (b == 0 && (strided || in != out)) {
-          add(q + "downsample.0.weight", {out, in, 1, 1});
-          batch_norm(q + "downsample.1", out);
-        }
-        in = out;
-      }
-    }
+  Result<std::int64_t> stem(const std::string& p, std::int64_t) {
+    add(p + "conv1.weight", {cfg_.stem_width, 3, 7, 7});
+    batch_norm(p + "bn1", cfg_.stem_width);
+    return std::int64_t{cfg_.stem_width};
   }
 
-  void network(const FredsnetConfig& cfg) {
-    backbone(cfg);
-    const std::int64_t f[4] = {cfg.feature_width(0), cfg.feature_width(1), cfg.feature_width(2),
-                               cfg.feature_width(3)};
-    const std::int64_t d5 = cfg.decoder_tail[0];
-    const std::int64_t d6 = cfg.decoder_tail[1];
-    const std::int64_t head = cfg.head_width;
-
-    for (int i = 0; i < 4; ++i) {
-      const std::string n = std::to_string(i + 1);
-      fourier_block("Encoder.FB" + n, f[i]);
-      wconv("Encoder.convB" + n, f[i], i < 3 ? f[i + 1] : cfg.latent, Act::kPrelu);
+  Result<std::int64_t> resnet_block(const std::string& p, std::int64_t in, int planes, int stride) {
+    const FredsnetResnetBlock blk =
+        fredsnet_resnet_block(cfg_, static_cast<int>(in), planes, stride);
+    std::int64_t c = in;
+    for (int i = 0; i < blk.count; ++i) {
+      const FredsnetResnetConv& rc = blk.convs[static_cast<std::size_t>(i)];
+      add(p + "." + rc.conv + ".weight", {rc.out_c, c, rc.k, rc.k});
+      batch_norm(p + "." + rc.bn, rc.out_c);
+      c = rc.out_c;
     }
-
-    // d_k = FB_k(convB_k(prev) + alpha_k * f_k): conv, then the skip's scale, then the block.
-    std::int64_t prev = cfg.latent;
-    for (int i = 3; i >= 0; --i) {
-      const std::string n = std::to_string(i + 1);
-      wconv("Decoder.convB" + n, prev, f[i], Act::kPrelu);
-      add("Decoder.alpha" + n, {1});
-      fourier_block("Decoder.FB" + n, f[i]);
-      prev = f[i];
+    if (blk.downsample) {
+      add(p + ".downsample.0.weight", {c, in, 1, 1});
+      batch_norm(p + ".downsample.1", c);
     }
-    wconv("Decoder.U1.0", f[0], d5, Act::kPrelu);
-    fourier_block("Decoder.U1.2", d5);
-    wconv("Decoder.U2.0", d5, d6, Act::kPrelu);
-    fourier_block("Decoder.U2.2", d6);
-
-    // d1..d6 widths; the semantic head reads d2..d6, the depth head d4..d6.
-    const std::int64_t d[6] = {f[3], f[2], f[1], f[0], d5, d6};
-    for (int i = 0; i < 5; ++i) {
-      wconv("SemanticSegmentator.ScaleMediator." + std::to_string(i) + ".0", d[i + 1], head,
-            Act::kRelu);
-    }
-    for (int i = 1; i <= 4; ++i) add("SemanticSegmentator.alphas." + std::to_string(i), {1});
-    circ_conv("SemanticSegmentator.outSemanticConv", head, cfg.num_classes, 3, Act::kRelu, true);
-
-    for (int i = 0; i < 3; ++i) {
-      wconv("DepthEstimator.ScaleMediator." + std::to_string(i) + ".0", d[i + 3], head,
-            Act::kPrelu);
-    }
-    for (int i = 1; i <= 2; ++i) add("DepthEstimator.alphas." + std::to_string(i), {1});
-    circ_conv("DepthEstimator.outDepthConv", head, 1, 3, Act::kRelu, false);
+    return c;
   }
+
+  Result<std::int64_t> fourier_block(const std::string& p, std::int64_t c) {
+    fast_fc(p + ".block.0", c);
+    return c;
+  }
+
+  Result<std::int64_t> down(const std::string&, std::int64_t c) { return c; }
+
+  Result<std::int64_t> wconv(const std::string& p, std::int64_t in, int out, FredsnetAct act,
+                             const std::int64_t*, const std::string& alpha) {
+    wconv(p, in, out, act);
+    if (!alpha.empty()) add(alpha, {1});
+    return std::int64_t{out};
+  }
+
+  Result<std::int64_t> up(const std::string&, std::int64_t c, const std::int64_t*,
+                          const std::string& alpha) {
+    if (!alpha.empty()) add(alpha, {1});
+    return c;
+  }
+
+  Result<std::int64_t> head(const FredsnetHead& h, const std::int64_t* const* inputs, int n) {
+    const std::string p = h.prefix;
+    for (int i = 0; i < n; ++i) {
+      wconv(p + ".ScaleMediator." + std::to_string(i) + ".0", *inputs[i], cfg_.head_width,
+            h.mediator_act);
+    }
+    for (int i = 1; i < n; ++i) add(p + ".alphas." + std::to_string(i), {1});
+    circ_conv(p + h.out_conv, cfg_.head_width, h.out_channels, 3, FredsnetAct::kRelu, h.out_bn);
+    return std::int64_t{h.out_channels};
+  }
+
+  Status finish(std::int64_t, std::int64_t) { return Status::ok(); }
 
   std::vector<TensorSpec> take() { return std::move(out_); }
 
  private:
+  const FredsnetConfig& cfg_;
   std::vector<TensorSpec> out_;
 };
 
@@ -212,8 +193,9 @@ std::vector<TensorSpec> int8_tensors(std::vector<TensorSpec> fp32, const Fredsne
 }  // namespace
 
 std::vector<TensorSpec> expected_tensors(const FredsnetConfig& config) {
-  TensorList list;
-  list.network(config);
+  TensorList list(config);
+  // The list's visitor cannot fail: every block returns a value.
+  (void)walk_fredsnet(config, list);
   if (config.is_int8()) return int8_tensors(list.take(), config);
   return list.take();
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // One convolution layer ready to run: its weights packed once for the chosen ISA, its work
 // split into tasks that partition the output (never the reduction), so any thread count gives
-// the same bits.
+// the same bits. fp32 and int8 layers share the runner; only the kernel family differs.
 #pragma once
 
 #include <string>
@@ -17,16 +17,34 @@
 
 namespace panonav::nn {
 
-class ConvRunner {
+// The kernel families, as types; their functions are bound in conv_runner.cpp.
+struct F32ConvFamily {
+  using Layer = ConvLayer;
+  using Args = kernels::Conv2dArgs;
+  using Packed = kernels::PackedConv2d;
+  using Tasks = kernels::F32Conv2dTasks;
+};
+struct S8ConvFamily {
+  using Layer = S8ConvLayer;
+  using Args = kernels::S8Conv2dArgs;
+  using Packed = kernels::PackedS8Conv2d;
+  using Tasks = kernels::S8Conv2dTasks;
+};
+
+template <typename Family>
+class PackedConvRunner {
  public:
+  using Layer = typename Family::Layer;
+  using Args = typename Family::Args;
+
   // Packs `layer` for `isa` and releases its reference weights, which the packed form
   // replaces.
-  static Result<ConvRunner> create(ConvLayer& layer, kernels::Isa isa, int threads);
-  static std::size_t packed_bytes(const ConvLayer& layer, kernels::Isa isa);
+  static Result<PackedConvRunner> create(Layer& layer, kernels::Isa isa, int threads);
+  static std::size_t packed_bytes(const Layer& layer, kernels::Isa isa);
 
-  // Per frame: no allocation. args must match the layer (checked once by bind()).
-  void run(const kernels::Conv2dArgs& args, ThreadPool& pool) const;
-  Status check(const kernels::Conv2dArgs& args) const;
+  // Per frame: no allocation. args must match the layer (checked once by check()).
+  void run(const Args& args, ThreadPool& pool) const;
+  Status check(const Args& args) const;
   std::size_t weight_bytes() const { return packed_storage_.size(); }
   const char* ukernel_name() const { return packed_.ukernel->name; }
 
@@ -34,28 +52,14 @@ class ConvRunner {
   AlignedBuffer packed_storage_;
   AlignedBuffer scratch_;
   std::size_t scratch_per_worker_ = 0;
-  kernels::PackedConv2d packed_;
-  kernels::F32Conv2dTasks tasks_;
+  typename Family::Packed packed_;
+  typename Family::Tasks tasks_;
 };
 
-// The int8 counterpart: packed once by s8_conv2d_pack (zero point folded into the bias).
-class S8ConvRunner {
- public:
-  static Result<S8ConvRunner> create(S8ConvLayer& layer, kernels::Isa isa, int threads);
-  static std::size_t packed_bytes(const S8ConvLayer& layer, kernels::Isa isa);
-
-  void run(const kernels::S8Conv2dArgs& args, ThreadPool& pool) const;
-  Status check(const kernels::S8Conv2dArgs& args) const;
-  std::size_t weight_bytes() const { return packed_storage_.size(); }
-  const char* ukernel_name() const { return packed_.ukernel->name; }
-
- private:
-  AlignedBuffer packed_storage_;
-  AlignedBuffer scratch_;
-  std::size_t scratch_per_worker_ = 0;
-  kernels::PackedS8Conv2d packed_;
-  kernels::S8Conv2dTasks tasks_;
-};
+using ConvRunner = PackedConvRunner<F32ConvFamily>;
+using S8ConvRunner = PackedConvRunner<S8ConvFamily>;
+extern template class PackedConvRunner<F32ConvFamily>;
+extern template class PackedConvRunner<S8ConvFamily>;
 
 // The ISA named by options ("" = best for this CPU, or PANONAV_ISA), or why it cannot be used.
 Result<kernels::Isa> choose_isa(const std::string& name);

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "kernels/conv2d.hpp"
@@ -30,7 +31,7 @@ struct TensorDesc {
   bool quantised = false;
   float scale = 1.0f;
   std::int32_t zero_point = 0;
-  std::string params_of;   // set if the parameters are another tensor's (max pooling's input)
+  std::string params_of;  // set if the parameters are another tensor's (max pooling's input)
 };
 
 // A channel slice [c_offset, c_offset + c) of a tensor: split and concat cost nothing.
@@ -50,7 +51,7 @@ enum class OpKind : std::uint8_t {
   kFftForward,
   kFftInverse,
   kArgmax,
-  kS8Conv,      // int8 graph: Graph::s8convs[conv]
+  kS8Conv,      // int8 graph: Graph::s8convs[ConvOpParams::layer]
   kPreluAdd,    // out = PReLU(in) + in2 (FastFC's out_glo in the int8 graph)
   kQuantize,    // fp32 -> int8, at the end of a float island
   kDequantize,  // int8 -> fp32
@@ -93,32 +94,64 @@ struct QuantConvInfo {
   std::string prelu;           // PReLU slope tensor, "" if none
 };
 
+// Each kind's parameters beyond its operands; kinds not listed have none. Both precisions'
+// forms live side by side because a kind's precision is its operands', fixed when the engine
+// binds the operator (docs/QUANTISATION.md, "The int8 engine graph").
+struct ConvOpParams {  // kConv (Graph::convs), kS8Conv (Graph::s8convs)
+  int layer = -1;
+  TensorRef residual;  // fp32 epilogue: + residual_scale * residual
+  float residual_scale = 1.0f;
+  bool accumulate = false;  // fp32 epilogue: onto the output
+};
+struct ResizeOpParams {       // kResize
+  kernels::ResizeParams f32;  // residual pointer resolved by the engine
+  TensorRef residual;
+  kernels::S8ResizeParams s8;
+  std::vector<kernels::S8ResizeTap> taps;  // int8: out.w x-taps then out.h y-taps (engine)
+};
+struct FftOpParams {  // kFftForward, kFftInverse
+  int plan = -1;      // index into Graph::fft_shapes
+  int scratch = -1;   // tensor holding per-worker scratch (engine)
+  std::size_t scratch_per_worker = 0;
+};
+struct AddOpParams {  // kAdd: out = in + alpha * in2, optionally ReLU
+  float alpha = 1.0f;
+  bool relu = false;
+  kernels::S8AddParams s8;
+};
+struct PreluAddOpParams {  // kPreluAdd: out = PReLU(in) + in2
+  std::vector<float> slopes;
+  kernels::S8PreluAddParams s8;  // a_neg_multiplier resolved to s8_neg by the engine
+  std::vector<std::int32_t> s8_neg;
+};
+struct ResizeSumOpParams {  // kResizeSum: out = sum_i alphas[i] * resize(inputs[i])
+  std::vector<TensorRef> inputs;
+  std::vector<float> alphas;
+  kernels::S8ResizeSumParams s8;
+  std::vector<kernels::S8ResizeTap> taps;  // int8: per input, out.w x-taps then out.h y-taps
+};
+
 struct Op {
   OpKind kind = OpKind::kConv;
   std::string name;
   TensorRef in, in2, out;
-  TensorRef residual;
-  float residual_scale = 1.0f;
-  bool accumulate = false;
-  int conv = -1;                 // index into Graph::convs
-  kernels::ResizeParams resize;  // pointers resolved by the engine
-  int fft_plan = -1;             // index into Graph::fft_shapes
-  int scratch = -1;              // tensor holding per-worker scratch
-  std::size_t scratch_per_worker = 0;
   std::uint64_t macs = 0;
-  // Decomposed (int8 and calibration) graphs.
-  float alpha = 1.0f;         // kAdd: out = in + alpha * in2
-  bool relu = false;          // kAdd: fused ReLU
-  std::vector<float> slopes;  // kPreluAdd
-  kernels::S8AddParams s8add;
-  kernels::S8ResizeParams s8resize;
-  kernels::S8PreluAddParams s8prelu;  // a_neg_multiplier resolved to s8_neg by the engine
-  std::vector<std::int32_t> s8_neg;
-  std::vector<TensorRef> inputs;  // kResizeSum
-  std::vector<float> alphas;      // kResizeSum
-  kernels::S8ResizeSumParams s8rsum;
-  // int8 kResize / kResizeSum: per input, out.w x-taps then out.h y-taps (engine, at start-up).
-  std::vector<kernels::S8ResizeTap> taps;
+  std::variant<std::monostate, ConvOpParams, ResizeOpParams, FftOpParams, AddOpParams,
+               PreluAddOpParams, ResizeSumOpParams>
+      params;
+
+  template <typename P>
+  P& as() {
+    return std::get<P>(params);
+  }
+  template <typename P>
+  const P& as() const {
+    return std::get<P>(params);
+  }
+  template <typename P>
+  const P* get_if() const {
+    return std::get_if<P>(&params);
+  }
 };
 
 struct Graph {

@@ -56,18 +56,6 @@ Result<float> WeightReader::read_scalar(const std::string& name) const {
   return model_ == nullptr ? 1.0f : v[0];
 }
 
-std::vector<float> WeightReader::oihw_to_ohwi(const std::vector<float>& w, int o, int i, int kh,
-                                              int kw) {
-  std::vector<float> out(w.size());
-  for (int a = 0; a < o; ++a)
-    for (int b = 0; b < i; ++b)
-      for (int y = 0; y < kh; ++y)
-        for (int x = 0; x < kw; ++x)
-          out[((static_cast<std::size_t>(a) * kh + y) * kw + x) * i + b] =
-              w[((static_cast<std::size_t>(a) * i + b) * kh + y) * kw + x];
-  return out;
-}
-
 Status WeightReader::batch_norm_affine(const std::string& prefix, int out,
                                        std::vector<double>& scale,
                                        std::vector<double>& shift) const {

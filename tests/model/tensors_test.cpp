@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // expected_tensors against figures worked out here from the architecture, not from the code
 // under test: per-block parameter arithmetic, hand-derived names and shapes, and the
-// published checkpoint's own figures from FREDSNET_SPEC.md (1178 entries, 115.94 M).
+// published checkpoint's own figures in docs/FREDSNET.md (1178 entries, 115.94 M).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -131,7 +131,7 @@ TEST(ExpectedTensors, PublishedModelFigures) {
 }
 
 // From the stored set back to the authors' checkpoint by adding what converters drop
-// (MODEL_FORMAT.md): this ties our list to FREDSNET_SPEC.md's own figures.
+// (MODEL_FORMAT.md): this ties our list to the checkpoint's own figures (docs/FREDSNET.md).
 TEST(ExpectedTensors, PublishedModelMatchesTheCheckpointFigures) {
   const std::vector<TensorSpec> specs = expected_tensors(published());
   i64 batch_norms = 0, running_stats = 0;

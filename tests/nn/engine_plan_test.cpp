@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Shape-only plans of whole configurations: the graph's convolution MACs against the figure
-// FREDSNET_SPEC.md gives for the published model, and the arena against its lower bound.
+// docs/FREDSNET.md gives for the published model, and the arena against its lower bound.
 #include <gtest/gtest.h>
 
 #include "panonav/engine.hpp"
@@ -12,7 +12,7 @@ TEST(EnginePlan, PublishedModelHas50Point25GigaMacs) {
   FredsnetConfig published;  // the defaults are the published ResNet-50 configuration
   auto plan = Engine::plan(published, {});
   ASSERT_TRUE(plan.is_ok()) << plan.status().to_string();
-  // FREDSNET_SPEC.md: 50.25 G multiply-accumulates in convolutions per 512x256 frame.
+  // docs/FREDSNET.md: 50.25 G multiply-accumulates in convolutions per 512x256 frame.
   EXPECT_NEAR(static_cast<double>(plan->macs_per_frame) * 1e-9, 50.25, 0.005);
   EXPECT_LE(static_cast<double>(plan->memory.arena_bytes),
             1.1 * static_cast<double>(plan->memory.arena_lower_bound_bytes));

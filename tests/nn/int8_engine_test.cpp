@@ -253,6 +253,30 @@ TEST(Int8Engine, CalibrationGraphMatchesFp32Graph) {
   EXPECT_FALSE(calib->quantised_convs().empty());
 }
 
+// engine.hpp's promise holds from the first frame, for every precision: whatever run() needs
+// (calibration's statistics and selection scratch included) is allocated by create().
+TEST(Int8Engine, FirstRunAllocatesNothing) {
+  for (const bool calibrate : {false, true}) {
+    for (const std::string* path : {&kFp32, &kInt8}) {
+      if (calibrate && path == &kInt8) continue;  // calibration runs fp32 models only
+      auto model = Model::load(*path);
+      ASSERT_TRUE(model.is_ok()) << *path;
+      EngineOptions opt;
+      opt.threads = 2;
+      opt.calibrate = calibrate;
+      auto engine = Engine::create(*model, opt);
+      ASSERT_TRUE(engine.is_ok()) << engine.status().to_string();
+      const FredsnetConfig& cfg = model->config();
+      const auto inputs = any_inputs(cfg.input_w, cfg.input_h, 1);
+      InferenceOutputs o;
+      const std::uint64_t before = testing::allocation_count();
+      ASSERT_TRUE(engine->run(inputs[0].data(), 0, &o).is_ok());
+      EXPECT_EQ(testing::allocation_count() - before, 0u)
+          << engine->precision() << " engine of " << *path;
+    }
+  }
+}
+
 // ---- loader refusals: the int8 file with its metadata edited ----
 
 std::vector<std::byte> read_file(const std::string& path) {
