@@ -94,8 +94,10 @@ foreach(dir base kernels fft model nn vision nav eval)
 endforeach()
 
 
+add_subdirectory(platform/codecs)
 add_subdirectory(platform/replay)
 add_subdirectory(firmware_if)
+add_subdirectory(platform/can)
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_subdirectory(platform/linux)
 endif()

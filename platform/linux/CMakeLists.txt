@@ -1,8 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-# Linux backends: SocketCAN for the CAN link and V4L2 for cameras (kernel headers only, no
-# library).
-panonav_add_component(linux can_tx_queue.cpp socketcan_bus.cpp v4l2_sys.cpp v4l2_formats.cpp
-                      v4l2_camera.cpp)
+# Linux camera backends: V4L2 (kernel headers only, no library) and, optionally, libcamera. The
+# SocketCAN bus is in platform/can with the rest of the CAN link.
+panonav_add_component(linux v4l2_sys.cpp v4l2_formats.cpp v4l2_camera.cpp)
 target_include_directories(panonav_linux PUBLIC ${PROJECT_SOURCE_DIR}/platform)
 
 # The libcamera backend (optional). It is its own object library, not part of libpanonav yet:

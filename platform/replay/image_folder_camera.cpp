@@ -7,7 +7,7 @@
 #include <string>
 #include <system_error>
 
-#include "replay/image_file.hpp"
+#include "codecs/image_file.hpp"
 #include "replay/timestamps_file.hpp"
 
 namespace panonav::replay {
@@ -39,7 +39,7 @@ ImageFolderCamera::ImageFolderCamera(ImageFolderOptions options)
 
 Result<std::unique_ptr<ImageFolderCamera>> ImageFolderCamera::open(ImageFolderOptions options) {
   const std::string folder = options.folder;  // a copy: options move into the camera
-  if (!image_io_available()) {
+  if (!codecs::image_io_available()) {
     return unsupported(folder + ": this build has no PNG/JPEG support (PANONAV_WITH_IMAGE_IO)");
   }
   if (!(options.fps > 0.0) || options.fps > 1e6) {
@@ -87,9 +87,9 @@ Result<std::unique_ptr<ImageFolderCamera>> ImageFolderCamera::open(ImageFolderOp
                         : std::llround(1e9 / cam->options_.fps);
   // The stream's format is that of the first frame that decodes; frames before it that do not
   // are reported (and skipped) by next(), like any other bad frame.
-  Result<vision::RgbImage> decoded = read_image_file(cam->files_.front());
+  Result<vision::RgbImage> decoded = codecs::read_image_file(cam->files_.front());
   for (std::size_t i = 1; !decoded.is_ok() && i < n; ++i) {
-    Result<vision::RgbImage> other = read_image_file(cam->files_[i]);
+    Result<vision::RgbImage> other = codecs::read_image_file(cam->files_[i]);
     if (other.is_ok()) {
       decoded = std::move(other);
       cam->first_good_ = i;
@@ -145,7 +145,7 @@ Status ImageFolderCamera::next(Frame* frame, std::chrono::milliseconds timeout) 
                                 " is not due within " + std::to_string(timeout.count()) + " ms"};
   }
   const std::string& path = files_[index_];
-  auto decoded = read_image_file(path);
+  auto decoded = codecs::read_image_file(path);
   // A frame that cannot be used is skipped: the error names it once, and the next call goes on
   // with the frame after it, so one bad file never stalls the stream.
   if (!decoded) {

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "replay/file_bytes.hpp"
+#include "codecs/file_bytes.hpp"
 
 namespace panonav::replay {
 namespace {
@@ -61,7 +61,8 @@ Result<std::vector<std::int64_t>> parse_timestamps(std::string_view text, const 
 
 Result<std::vector<std::int64_t>> read_timestamps_file(const std::string& path) {
   // One decimal timestamp per line: 16 MiB is over half a million frames more than any run.
-  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes, read_file_bytes(path, 16u << 20));
+  PANONAV_ASSIGN_OR_RETURN(std::vector<std::uint8_t> bytes,
+                           codecs::read_file_bytes(path, 16u << 20));
   return parse_timestamps(
       std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path);
 }

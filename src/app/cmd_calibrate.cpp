@@ -16,9 +16,9 @@
 #include "app/network_input.hpp"
 #include "app/replay_frames.hpp"
 #include "base/file_io.hpp"
+#include "codecs/image_file.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
-#include "replay/image_file.hpp"
 
 namespace panonav::app {
 namespace {
@@ -60,7 +60,7 @@ int cmd_calibrate(const Args& args) {
 
   std::vector<float> input;
   for (const ReplayFrame& f : *frames) {
-    auto image = replay::read_image_file(f.image);
+    auto image = codecs::read_image_file(f.image);
     if (!image) return fail(image.status());
     if (Status s = image_to_network_input(*image, cfg.input_w, cfg.input_h, *resize, input); !s) {
       return fail(Status(s.code(), f.image + ": " + s.message()));

@@ -12,6 +12,7 @@
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
 #include "app/json_text.hpp"
+#include "app/scene_options.hpp"
 #include "eval/metrics.hpp"
 #include "eval/scene_folder.hpp"
 #include "eval/scene_images.hpp"
@@ -66,17 +67,6 @@ Status check_sectors_config(const nav::FreeSpaceOptions& o, const std::string& p
                             "are unrelated; remove it");
   }
   return Status::ok();
-}
-
-nav::FreeSpaceOptions scene_options(nav::FreeSpaceOptions o, const eval::SceneMeta& m) {
-  o.sectors = m.truth.count;
-  o.mount_height_m = static_cast<float>(m.camera_height_m);
-  o.pitch_rad = static_cast<float>(m.pitch_rad);
-  o.roll_rad = static_cast<float>(m.roll_rad);
-  o.min_obstacle_height_m = static_cast<float>(m.min_obstacle_height_m);
-  o.robot_height_m = static_cast<float>(m.robot_height_m);
-  o.max_range_m = static_cast<float>(m.max_range_m);
-  return o;
 }
 
 // What `--truth` substitutes for the model's output before the sectors are computed, so that
@@ -202,8 +192,8 @@ class Evaluator {
                                 static_cast<std::size_t>(out.width)};
     PANONAV_RETURN_IF_ERROR(metrics.add_frame(pred_depth, gt_depth, pred_labels, gt_labels));
 
-    auto fs =
-        nav::FreeSpace::create(scene_options(base_, meta), pred_depth.width, pred_depth.height);
+    auto fs = nav::FreeSpace::create(scene_free_space_options(base_, meta), pred_depth.width,
+                                     pred_depth.height);
     if (!fs) return Status(fs.status().code(), f.json + ": " + fs.status().message());
     SectorScan scan;
     PANONAV_RETURN_IF_ERROR(fs->compute(pred_depth, pred_labels, scan));

@@ -16,10 +16,10 @@
 #include "app/commands.hpp"
 #include "app/network_input.hpp"
 #include "base/file_io.hpp"
+#include "codecs/image_file.hpp"
+#include "codecs/npy_file.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
-#include "replay/image_file.hpp"
-#include "replay/npy_file.hpp"
 #include "vision/colormap.hpp"
 #include "vision/resize.hpp"
 
@@ -44,7 +44,7 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out,
   const auto W = static_cast<std::size_t>(out.width);
   const auto C = static_cast<std::size_t>(out.classes);
   const std::size_t depth_shape[2] = {H, W};
-  PANONAV_RETURN_IF_ERROR(replay::write_npy_f32(dir + "/depth.npy", depth_shape,
+  PANONAV_RETURN_IF_ERROR(codecs::write_npy_f32(dir + "/depth.npy", depth_shape,
                                                 std::span<const float>(out.depth, H * W), inputs));
   // The engine is NHWC; the network's (and PyTorch's) output layout is C x H x W.
   std::vector<float> chw(C * H * W);
@@ -52,15 +52,15 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out,
     for (std::size_t c = 0; c < C; ++c) chw[c * H * W + p] = out.logits[p * C + c];
   }
   const std::size_t logit_shape[3] = {C, H, W};
-  PANONAV_RETURN_IF_ERROR(replay::write_npy_f32(dir + "/logits.npy", logit_shape, chw, inputs));
+  PANONAV_RETURN_IF_ERROR(codecs::write_npy_f32(dir + "/logits.npy", logit_shape, chw, inputs));
 
   const vision::LabelView labels{out.labels, out.width, out.height, W};
-  PANONAV_RETURN_IF_ERROR(replay::write_png_gray(dir + "/labels.png", labels, inputs));
+  PANONAV_RETURN_IF_ERROR(codecs::write_png_gray(dir + "/labels.png", labels, inputs));
 
   PANONAV_ASSIGN_OR_RETURN(vision::RgbImage semantic,
                            vision::RgbImage::create(out.width, out.height));
   PANONAV_RETURN_IF_ERROR(vision::colorize_labels(labels, semantic.mutable_view()));
-  PANONAV_RETURN_IF_ERROR(replay::write_png_rgb(dir + "/semantic.png", semantic.view(), inputs));
+  PANONAV_RETURN_IF_ERROR(codecs::write_png_rgb(dir + "/semantic.png", semantic.view(), inputs));
 
   // Colour range: the 99th percentile, so one far outlier does not wash the map out.
   std::vector<float> sorted(out.depth, out.depth + H * W);
@@ -71,7 +71,7 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out,
                            vision::RgbImage::create(out.width, out.height));
   const vision::DepthView depth{out.depth, out.width, out.height, W};
   PANONAV_RETURN_IF_ERROR(vision::colorize_depth(depth, max_m, depth_rgb.mutable_view()));
-  return replay::write_png_rgb(dir + "/depth.png", depth_rgb.view(), inputs);
+  return codecs::write_png_rgb(dir + "/depth.png", depth_rgb.view(), inputs);
 }
 
 }  // namespace
@@ -89,7 +89,7 @@ int cmd_infer(const Args& args) {
 
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
-  auto image = replay::read_image_file(image_path);
+  auto image = codecs::read_image_file(image_path);
   if (!image) return fail(image.status());
   const FredsnetConfig& cfg = model->config();
 

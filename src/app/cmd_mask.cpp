@@ -26,9 +26,9 @@
 #include "app/commands.hpp"
 #include "app/replay_frames.hpp"
 #include "base/file_io.hpp"
+#include "codecs/image_file.hpp"
 #include "nav/self_mask.hpp"
 #include "panonav/camera.hpp"
-#include "replay/image_file.hpp"
 #include "replay/recording_camera.hpp"
 #include "vision/image.hpp"
 #include "vision/preprocessor.hpp"
@@ -170,7 +170,7 @@ Status add_folder(const std::vector<ReplayFrame>& frames, const Selection& sel, 
   for (std::size_t i = 0; i < frames.size() && env.frames() < sel.limit; i += sel.every) {
     // An unreadable frame is an error, as in `calibrate`: a mask silently made from fewer
     // frames than the user chose could keep world pixels that happened not to change.
-    PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, replay::read_image_file(frames[i].image));
+    PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, codecs::read_image_file(frames[i].image));
     if (!pre || pre->options().width != image.width() || pre->options().height != image.height()) {
       PANONAV_ASSIGN_OR_RETURN(vision::Preprocessor p,
                                preprocessor(PixelFormat::kRgb24, image.width(), image.height(),
@@ -419,7 +419,7 @@ Result<Made> mask_from_painting(const Args& args, MaskSize size, const std::stri
   Made made;
   made.inputs = {path};
   PANONAV_RETURN_IF_ERROR(check_output_path(out, made.inputs));
-  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, replay::read_image_file(path));
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, codecs::read_image_file(path));
   made.source = "painted " + path;
   PANONAV_ASSIGN_OR_RETURN(made.mask, painted_mask(image, color, tolerance, size, path));
   return made;
@@ -437,7 +437,7 @@ int cmd_mask(const Args& args) {
   if (!made) return fail(made.status());
   const vision::GrayView view{made->mask.data(), size->width, size->height,
                               static_cast<std::size_t>(size->width)};
-  if (Status s = replay::write_png_gray(out, view, made->inputs); !s) return fail(s);
+  if (Status s = codecs::write_png_gray(out, view, made->inputs); !s) return fail(s);
   print_summary(out, *size, made->mask, made->source);
   return 0;
 }

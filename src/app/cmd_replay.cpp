@@ -23,12 +23,13 @@
 #include "app/overlay.hpp"
 #include "app/perception.hpp"
 #include "app/replay_frames.hpp"
+#include "app/scene_options.hpp"
 #include "app/self_mask_file.hpp"
+#include "can/can_log_bus.hpp"
+#include "can/can_scan_sender.hpp"
+#include "codecs/image_file.hpp"
 #include "eval/scene_meta.hpp"
 #include "eval/sector_errors.hpp"
-#include "replay/can_log_bus.hpp"
-#include "replay/can_scan_sender.hpp"
-#include "replay/image_file.hpp"
 #include "vision/preprocessor.hpp"
 
 namespace panonav::app {
@@ -84,19 +85,6 @@ std::string describe_scan(const SectorScan& scan) {
   return buf;
 }
 
-// The scene's camera and the options its exact sectors were computed with override the
-// configuration, so that prediction and truth are computed alike (as `panonav eval` does).
-nav::FreeSpaceOptions with_scene(nav::FreeSpaceOptions o, const eval::SceneMeta& m) {
-  o.sectors = m.truth.count;
-  o.mount_height_m = static_cast<float>(m.camera_height_m);
-  o.pitch_rad = static_cast<float>(m.pitch_rad);
-  o.roll_rad = static_cast<float>(m.roll_rad);
-  o.min_obstacle_height_m = static_cast<float>(m.min_obstacle_height_m);
-  o.robot_height_m = static_cast<float>(m.robot_height_m);
-  o.max_range_m = static_cast<float>(m.max_range_m);
-  return o;
-}
-
 bool same_options(const nav::FreeSpaceOptions& a, const nav::FreeSpaceOptions& b) {
   return a.sectors == b.sectors && a.mount_height_m == b.mount_height_m &&
          a.pitch_rad == b.pitch_rad && a.roll_rad == b.roll_rad &&
@@ -110,13 +98,13 @@ class Replayer {
       : engine_(engine), base_(base), sender_(sender), out_(std::move(out)) {}
 
   Status frame(std::size_t index, const ReplayFrame& f) {
-    PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, replay::read_image_file(f.image));
+    PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, codecs::read_image_file(f.image));
     std::optional<eval::SceneMeta> meta;
     if (!f.truth.empty()) {
       PANONAV_ASSIGN_OR_RETURN(eval::SceneMeta m, eval::read_scene_meta(f.truth));
       meta = std::move(m);
     }
-    const nav::FreeSpaceOptions options = meta ? with_scene(base_, *meta) : base_;
+    const nav::FreeSpaceOptions options = meta ? scene_free_space_options(base_, *meta) : base_;
     PANONAV_RETURN_IF_ERROR(prepare(image, options));
 
     // Timed: what the daemon does between getting a frame and its last CAN frame.
@@ -152,7 +140,7 @@ class Replayer {
     char name[32];
     std::snprintf(name, sizeof name, "/%06zu_overlay.png", index);
     const std::string inputs[] = {f.image};
-    return replay::write_png_rgb(out_ + name, canvas.view(), inputs);
+    return codecs::write_png_rgb(out_ + name, canvas.view(), inputs);
   }
 
   void summary(std::size_t frames) const {

@@ -14,11 +14,11 @@
 #include "app/sectors_report.hpp"
 #include "app/self_mask_file.hpp"
 #include "base/file_io.hpp"
+#include "codecs/image_file.hpp"
+#include "codecs/npy_file.hpp"
 #include "nav/free_space.hpp"
 #include "nav/free_space_config.hpp"
 #include "nav/polar_plot.hpp"
-#include "replay/image_file.hpp"
-#include "replay/npy_file.hpp"
 
 namespace panonav::app {
 namespace {
@@ -30,11 +30,11 @@ struct Inputs {
 };
 
 Result<Inputs> load(const std::string& depth_path, const std::string& labels_path) {
-  PANONAV_ASSIGN_OR_RETURN(replay::NpyArray depth, replay::read_npy(depth_path));
-  if (depth.dtype != replay::NpyDtype::kFloat32 || depth.shape.size() != 2) {
+  PANONAV_ASSIGN_OR_RETURN(codecs::NpyArray depth, codecs::read_npy(depth_path));
+  if (depth.dtype != codecs::NpyDtype::kFloat32 || depth.shape.size() != 2) {
     return invalid_argument(depth_path + ": expected a 2-D float32 depth map (H x W)");
   }
-  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, replay::read_image_file(labels_path));
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, codecs::read_image_file(labels_path));
   Inputs in;
   in.height = static_cast<int>(depth.shape[0]);
   in.width = static_cast<int>(depth.shape[1]);
@@ -101,7 +101,7 @@ int cmd_sectors(const Args& args) {
     if (!image) return fail(image.status());
     const Status drawn = nav::draw_polar_plot(scan, options.max_range_m, image->mutable_view());
     if (!drawn.is_ok()) return fail(drawn);
-    const Status written = replay::write_png_rgb(args.get("plot"), image->view());
+    const Status written = codecs::write_png_rgb(args.get("plot"), image->view());
     if (!written.is_ok()) return fail(written);
   }
   if (args.flag("json")) {

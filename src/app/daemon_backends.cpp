@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "app/daemon_backends.hpp"
 
-#include "linux/socketcan_bus.hpp"
+#include "can/can_log_bus.hpp"
+#include "can/socketcan_bus.hpp"
 #include "linux/v4l2_camera.hpp"
-#include "replay/can_log_bus.hpp"
 #include "replay/image_folder_camera.hpp"
 #include "replay/recording_camera.hpp"
 #ifdef PANONAV_HAVE_LIBCAMERA

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "replay/image_file.hpp"
+#include "codecs/image_file.hpp"
 
 namespace panonav::app {
 namespace {
@@ -37,7 +37,7 @@ Result<std::vector<std::uint8_t>> load_self_mask(const std::string& path, int wi
   if (width < 1 || height < 1) {
     return invalid_argument("self mask: map size " + size_text(width, height) + " is empty");
   }
-  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, replay::read_image_file(path));
+  PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, codecs::read_image_file(path));
   const int sw = image.width(), sh = image.height();
   // Aspect ratios compared as sw / sh against width / height, cross-multiplied.
   const double aspect_error =
@@ -64,7 +64,7 @@ Result<std::vector<std::uint8_t>> load_self_mask(const std::string& path, int wi
 }
 
 Status check_self_mask_file(const std::string& path) {
-  auto image = replay::read_image_file(path);
+  auto image = codecs::read_image_file(path);
   if (!image) return Status(image.status().code(), "self_mask_image: " + image.status().message());
   const Status grey = check_grey(path, image->view());
   if (!grey) return Status(grey.code(), "self_mask_image: " + grey.message());

@@ -97,7 +97,7 @@ struct FreeSpaceOptions {
   float mount_check_height_m = 0.0f;
   int mount_check_frames = 10;  // consecutive disagreeing frames before mount_suspect
 
-  std::uint8_t floor_label = 9;    // FREDSNET_SPEC.md class order
+  std::uint8_t floor_label = 9;    // docs/FREDSNET.md class order
   std::uint8_t ceiling_label = 4;  // ignored whatever its height
 };
 

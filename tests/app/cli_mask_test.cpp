@@ -18,9 +18,9 @@
 #include <utility>
 #include <vector>
 
+#include "codecs/image_file.hpp"
 #include "common/run_command.hpp"
 #include "panonav/camera.hpp"
-#include "replay/image_file.hpp"
 #include "replay/recording_writer.hpp"
 #include "vision/image.hpp"
 
@@ -119,7 +119,7 @@ void expect_grey_png(const std::string& path, int w, int h) {
 // The mask as 0/255 bytes, checked to be a w x h grey PNG of only those two values.
 std::vector<std::uint8_t> read_mask(const std::string& path, int w, int h) {
   expect_grey_png(path, w, h);
-  Result<vision::RgbImage> img = replay::read_image_file(path);
+  Result<vision::RgbImage> img = codecs::read_image_file(path);
   EXPECT_TRUE(img.is_ok()) << img.status().to_string();
   if (!img.is_ok() || img->width() != w || img->height() != h) return {};
   std::vector<std::uint8_t> m(static_cast<std::size_t>(w) * h);
@@ -145,7 +145,7 @@ void write_folder(const std::string& dir, int w, int h, const Region& body, int 
   for (int k = 0; k < frames; ++k) {
     char name[32];
     std::snprintf(name, sizeof name, "/%03d.png", k);
-    ASSERT_TRUE(replay::write_png_rgb(dir + name, frame(w, h, body, k).view()).is_ok());
+    ASSERT_TRUE(codecs::write_png_rgb(dir + name, frame(w, h, body, k).view()).is_ok());
   }
 }
 
@@ -306,7 +306,7 @@ std::string write_painted(const std::string& path, int w, int h, const Region& p
       }
     }
   }
-  EXPECT_TRUE(replay::write_png_rgb(path, img.view()).is_ok());
+  EXPECT_TRUE(codecs::write_png_rgb(path, img.view()).is_ok());
   return path;
 }
 

@@ -19,12 +19,12 @@
 #include <vector>
 
 #include "app/command_specs.hpp"
+#include "codecs/image_file.hpp"
 #include "common/npy.hpp"
 #include "common/run_command.hpp"
 #include "model/json.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
-#include "replay/image_file.hpp"
 #include "vision/colormap.hpp"
 
 namespace panonav {
@@ -59,9 +59,9 @@ TEST(Cli, InferWritesConsistentOutputs) {
   EXPECT_EQ(logits->shape, (std::vector<std::size_t>{14, 64, 128}));
   for (float d : depth->data) ASSERT_GE(d, 0.0f);
 
-  auto labels = replay::read_image_file(dir + "/labels.png");
-  auto semantic = replay::read_image_file(dir + "/semantic.png");
-  auto depth_png = replay::read_image_file(dir + "/depth.png");
+  auto labels = codecs::read_image_file(dir + "/labels.png");
+  auto semantic = codecs::read_image_file(dir + "/semantic.png");
+  auto depth_png = codecs::read_image_file(dir + "/depth.png");
   ASSERT_TRUE(labels.is_ok() && semantic.is_ok() && depth_png.is_ok());
   ASSERT_EQ(labels->width(), 128);
   ASSERT_EQ(labels->height(), 64);

@@ -13,7 +13,7 @@ panonav_add_test(recording_test recording_test.cpp
                  ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
                  LINK panonav_camera_replay panonav_base)
 
-set(panonav_folder_links panonav_camera_folder panonav_camera_replay panonav_replay
+set(panonav_folder_links panonav_camera_folder panonav_camera_replay panonav_codecs
     panonav_vision panonav_base)
 panonav_add_test(timestamps_file_test timestamps_file_test.cpp LINK ${panonav_folder_links})
 if(PANONAV_WITH_IMAGE_IO)

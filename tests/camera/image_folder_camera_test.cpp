@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "replay/image_file.hpp"
+#include "codecs/image_file.hpp"
 #include "replay/image_folder_camera.hpp"
 
 namespace panonav::replay {
@@ -40,7 +40,7 @@ void write_frame(const fs::path& p, int w, int h, std::uint8_t tag) {
       px[2] = static_cast<std::uint8_t>(y);
     }
   }
-  ASSERT_TRUE(write_png_rgb(p.string(), img->view()).is_ok());
+  ASSERT_TRUE(codecs::write_png_rgb(p.string(), img->view()).is_ok());
 }
 
 void write_text(const fs::path& p, const std::string& text) {

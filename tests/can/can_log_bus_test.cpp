@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "can/can_log_bus.hpp"
+#include "can/can_scan_sender.hpp"
 #include "can/mock_can_bus.hpp"
-#include "replay/can_log_bus.hpp"
-#include "replay/can_scan_sender.hpp"
 
 namespace {
 

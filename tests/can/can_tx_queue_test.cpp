@@ -2,7 +2,7 @@
 // The SocketCAN transmit queue drops whole oldest scans, never the newest.
 #include <gtest/gtest.h>
 
-#include "linux/can_tx_queue.hpp"
+#include "can/can_tx_queue.hpp"
 
 namespace {
 

@@ -13,9 +13,9 @@
 #include <fstream>
 #include <thread>
 
-#include "linux/socketcan_bus.hpp"
-#include "replay/can_log_bus.hpp"
-#include "replay/can_scan_sender.hpp"
+#include "can/can_log_bus.hpp"
+#include "can/can_scan_sender.hpp"
+#include "can/socketcan_bus.hpp"
 
 extern "C" {
 #include "scan_assembler.h"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The daemon's candump log as a file (platform/replay/can_log_bus): every frame is in the file
+// The daemon's candump log as a file (platform/can/can_log_bus): every frame is in the file
 // as soon as send() returns (a process that dies loses nothing it sent; before, about 100 lines
 // waited in a stdio buffer), only whole lines ever (a failed write does not tear the next
 // frame's line), and never written through a symlink.
@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "can/can_log_bus.hpp"
 #include "panonav/status.hpp"
-#include "replay/can_log_bus.hpp"
 
 namespace panonav {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "replay/can_log_bus.hpp"
+#include "can/can_log_bus.hpp"
 
 namespace panonav_test {
 

@@ -24,11 +24,11 @@
 #include <thread>
 #include <vector>
 
+#include "can/can_log_bus.hpp"
+#include "codecs/image_file.hpp"
 #include "common/run_command.hpp"
 #include "daemon/test_bus.hpp"
 #include "daemon/test_scenes.hpp"
-#include "replay/can_log_bus.hpp"
-#include "replay/image_file.hpp"
 
 extern char** environ;
 
@@ -122,7 +122,7 @@ TEST(ReplayCli, SummariesLogAndOverlays) {
     const double median = std::stod(m[9]);
     EXPECT_TRUE(std::isfinite(median) && median >= 0 && median <= 10.0) << m[0];
 
-    auto overlay = panonav::replay::read_image_file(out + "/" + std::string(name).substr(0, 6) +
+    auto overlay = panonav::codecs::read_image_file(out + "/" + std::string(name).substr(0, 6) +
                                                     "_overlay.png");
     ASSERT_TRUE(overlay.is_ok()) << overlay.status().to_string();
     EXPECT_EQ(overlay->width(), 128 + 2 * 64);  // the tiny model's 128 x 64, plus the plot

@@ -19,10 +19,10 @@
 #include <thread>
 #include <vector>
 
+#include "can/can_log_bus.hpp"
 #include "daemon/can_log_reader.hpp"
 #include "daemon/test_bus.hpp"
 #include "daemon/test_scenes.hpp"
-#include "replay/can_log_bus.hpp"
 
 extern char** environ;
 

@@ -15,11 +15,11 @@
 #include "app/perception.hpp"
 #include "app/pipeline.hpp"
 #include "camera/mock_camera.hpp"
+#include "can/can_scan_sender.hpp"
 #include "daemon/test_bus.hpp"
 #include "daemon/test_scenes.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
-#include "replay/can_scan_sender.hpp"
 #include "vision/preprocessor.hpp"
 
 namespace panonav_test {

@@ -11,11 +11,11 @@
 #include <fstream>
 #include <string>
 
+#include "codecs/image_file.hpp"
 #include "common/run_command.hpp"
 #include "daemon/can_log_reader.hpp"
 #include "daemon/test_bus.hpp"
 #include "daemon/test_scenes.hpp"
-#include "replay/image_file.hpp"
 
 namespace panonav_test {
 namespace {
@@ -47,7 +47,7 @@ std::string folder_with_bad_frames(const std::string& name) {
   auto small = panonav::vision::RgbImage::create(256, 128);
   EXPECT_TRUE(small.is_ok());
   EXPECT_TRUE(
-      panonav::replay::write_png_rgb((dir / "frames" / "frame_4.png").string(), small->view()));
+      panonav::codecs::write_png_rgb((dir / "frames" / "frame_4.png").string(), small->view()));
   return dir.string();
 }
 

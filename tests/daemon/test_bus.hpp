@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "can/can_scan_sender.hpp"
 #include "panonav/can_bus.hpp"
-#include "replay/can_scan_sender.hpp"
 #include "scan_assembler.h"
 
 namespace panonav_test {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "codecs/image_file.hpp"
 #include "eval/scene_meta.hpp"
-#include "replay/image_file.hpp"
 
 namespace panonav_test {
 
@@ -25,7 +25,7 @@ inline std::string scene_path(int i, const char* suffix) {
 
 // Tightly packed RGB24, 512 x 256.
 inline std::vector<std::uint8_t> scene_rgb(int i) {
-  auto image = panonav::replay::read_image_file(scene_path(i, "_rgb.png"));
+  auto image = panonav::codecs::read_image_file(scene_path(i, "_rgb.png"));
   if (!image) return {};
   const std::size_t n = image->row_stride() * static_cast<std::size_t>(image->height());
   return {image->data(), image->data() + n};

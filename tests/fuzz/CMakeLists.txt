@@ -119,7 +119,7 @@ if(yaml-cpp_FOUND)
   target_link_libraries(fuzz_daemon_config PRIVATE yaml-cpp)
 endif()
 
-# The PNG and JPEG file decoders (platform/replay/*_codec.cpp) and the camera's MJPEG decoder
+# The PNG and JPEG file decoders (platform/codecs/*_codec.cpp) and the camera's MJPEG decoder
 # with its arena memory manager (src/vision/mjpeg_decoder.cpp, jpeg_arena_memory.cpp), compiled
 # here with the fuzzer's instrumentation. libpng and libjpeg-turbo are the system's,
 # uninstrumented: the coverage that guides the fuzzer is our code's (limits, error paths, the
@@ -129,9 +129,9 @@ if(PANONAV_WITH_IMAGE_IO)
   find_package(PNG REQUIRED)
   find_package(JPEG REQUIRED)
   add_library(fuzz_image_codecs OBJECT
-    ${PROJECT_SOURCE_DIR}/platform/replay/image_file.cpp
-    ${PROJECT_SOURCE_DIR}/platform/replay/png_codec.cpp
-    ${PROJECT_SOURCE_DIR}/platform/replay/jpeg_codec.cpp
+    ${PROJECT_SOURCE_DIR}/platform/codecs/image_file.cpp
+    ${PROJECT_SOURCE_DIR}/platform/codecs/png_codec.cpp
+    ${PROJECT_SOURCE_DIR}/platform/codecs/jpeg_codec.cpp
     ${PROJECT_SOURCE_DIR}/src/vision/rgb_image.cpp
     ${PROJECT_SOURCE_DIR}/src/vision/mjpeg_decoder.cpp
     ${PROJECT_SOURCE_DIR}/src/vision/jpeg_arena_memory.cpp)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// libFuzzer target: arbitrary bytes as a JPEG file (platform/replay/jpeg_codec.cpp) and as an
+// libFuzzer target: arbitrary bytes as a JPEG file (platform/codecs/jpeg_codec.cpp) and as an
 // MJPEG camera frame of a fixed size (src/vision/mjpeg_decoder.cpp and its arena memory
 // manager), baseline and scaled-progressive. Beyond "no crash, no sanitizer report" it checks
 // the decoders' promises: a failure has one of the documented codes and names the file (or
@@ -15,7 +15,7 @@
 
 #include <jpeglib.h>
 
-#include "replay/image_codecs.hpp"
+#include "codecs/image_codecs.hpp"
 #include "vision/mjpeg_decoder.hpp"
 
 namespace {
@@ -28,8 +28,8 @@ void check(bool ok) {
 }
 
 // Smaller than the production limits so that each run stays fast; the checks are the same code.
-panonav::replay::ImageLimits fuzz_limits() {
-  panonav::replay::ImageLimits l;
+panonav::codecs::ImageLimits fuzz_limits() {
+  panonav::codecs::ImageLimits l;
   l.max_pixels = 1 << 20;
   l.max_side = 4096;
   l.max_decoder_bytes = 64 << 20;
@@ -99,17 +99,17 @@ Camera make_camera(const panonav::vision::MjpegDecoderOptions& o,
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const panonav::replay::ImageLimits limits = fuzz_limits();
+  static const panonav::codecs::ImageLimits limits = fuzz_limits();
   static const std::vector<std::uint8_t> good = encode_good_frame();
   static Camera baseline = make_camera({kFrameWidth, kFrameHeight}, good);
   static Camera scaled = make_camera({kFrameWidth, kFrameHeight, true, 2}, good);
 
   const std::span<const std::uint8_t> bytes(data, size);
   const panonav::Result<panonav::vision::RgbImage> image =
-      panonav::replay::detail::decode_jpeg(bytes, "fuzz.jpg", limits);
+      panonav::codecs::detail::decode_jpeg(bytes, "fuzz.jpg", limits);
   if (image.is_ok()) {
     check(image->width() > 0 && image->height() > 0);
-    check(panonav::replay::detail::fits_limits(static_cast<std::uint64_t>(image->width()),
+    check(panonav::codecs::detail::fits_limits(static_cast<std::uint64_t>(image->width()),
                                                static_cast<std::uint64_t>(image->height()),
                                                limits));
   } else {

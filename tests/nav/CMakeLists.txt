@@ -8,12 +8,12 @@ panonav_add_test(nav_test free_space_test.cpp free_space_fusion_test.cpp self_ma
 
 # The subcommand's own test needs the program built, with image I/O.
 if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
-  panonav_add_test(sectors_cli_test sectors_cli_test.cpp LINK panonav_replay panonav_vision panonav_model
+  panonav_add_test(sectors_cli_test sectors_cli_test.cpp LINK panonav_codecs panonav_vision panonav_model
                    panonav_base)
   target_include_directories(sectors_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
   target_compile_definitions(sectors_cli_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
   add_dependencies(sectors_cli_test panonav_cli)
-  panonav_add_test(sectors_mask_cli_test sectors_mask_cli_test.cpp LINK panonav_replay
+  panonav_add_test(sectors_mask_cli_test sectors_mask_cli_test.cpp LINK panonav_codecs
                    panonav_vision panonav_model panonav_base)
   target_include_directories(sectors_mask_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
   target_compile_definitions(sectors_mask_cli_test

@@ -12,11 +12,11 @@
 #include <fstream>
 #include <string>
 
+#include "codecs/image_file.hpp"
+#include "codecs/npy_file.hpp"
 #include "common/run_command.hpp"
 #include "model/json.hpp"
 #include "nav/room_scene.hpp"
-#include "replay/image_file.hpp"
-#include "replay/npy_file.hpp"
 
 namespace panonav {
 namespace {
@@ -44,8 +44,8 @@ class SectorsCli : public ::testing::Test {
     room.right = 2.5;
     const testing::Maps m = testing::render(room, testing::Pose{}, 256, 128);
     const std::size_t shape[2] = {128, 256};
-    ASSERT_TRUE(replay::write_npy_f32(depth(), shape, m.depth).is_ok());
-    ASSERT_TRUE(replay::write_png_gray(labels(), m.label_view()).is_ok());
+    ASSERT_TRUE(codecs::write_npy_f32(depth(), shape, m.depth).is_ok());
+    ASSERT_TRUE(codecs::write_png_gray(labels(), m.label_view()).is_ok());
   }
   std::string depth() const { return dir_ + "/depth.npy"; }
   std::string labels() const { return dir_ + "/labels.png"; }
@@ -87,7 +87,7 @@ TEST_F(SectorsCli, PlotIsWrittenAsA512SquarePng) {
   const std::string plot = dir_ + "/plot.png";
   const Outcome r = run("sectors " + depth() + " " + labels() + " --plot " + plot);
   ASSERT_EQ(r.code, 0) << r.out;
-  auto image = replay::read_image_file(plot);
+  auto image = codecs::read_image_file(plot);
   ASSERT_TRUE(image.is_ok()) << image.status().to_string();
   EXPECT_EQ(image->width(), 512);
   EXPECT_EQ(image->height(), 512);
@@ -122,7 +122,7 @@ TEST_F(SectorsCli, BadInputIsNamed) {
 
   // A label image of another size than the depth map.
   const testing::Maps small = testing::render(testing::Room{}, testing::Pose{}, 64, 32);
-  ASSERT_TRUE(replay::write_png_gray(dir_ + "/small.png", small.label_view()).is_ok());
+  ASSERT_TRUE(codecs::write_png_gray(dir_ + "/small.png", small.label_view()).is_ok());
   r = run("sectors " + depth() + " " + dir_ + "/small.png");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("small.png: label image is 64x32"), std::string::npos) << r.out;
@@ -130,7 +130,7 @@ TEST_F(SectorsCli, BadInputIsNamed) {
   // 255 is no class id (the "unlabelled" value of datasets).
   testing::Maps m = testing::render(testing::Room{}, testing::Pose{}, 256, 128);
   m.labels[1000] = 255;
-  ASSERT_TRUE(replay::write_png_gray(dir_ + "/l255.png", m.label_view()).is_ok());
+  ASSERT_TRUE(codecs::write_png_gray(dir_ + "/l255.png", m.label_view()).is_ok());
   r = run("sectors " + depth() + " " + dir_ + "/l255.png");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("l255.png: pixel 232,3 has label 255"), std::string::npos) << r.out;
@@ -158,7 +158,7 @@ class SectorsCliScaled : public SectorsCli {
     testing::Maps m = testing::render(room, testing::Pose{}, 256, 128);
     for (float& d : m.depth) d *= factor;
     const std::size_t shape[2] = {128, 256};
-    ASSERT_TRUE(replay::write_npy_f32(depth(), shape, m.depth).is_ok());
+    ASSERT_TRUE(codecs::write_npy_f32(depth(), shape, m.depth).is_ok());
   }
 };
 

@@ -9,11 +9,11 @@
 #include <fstream>
 #include <string>
 
+#include "codecs/image_file.hpp"
+#include "codecs/npy_file.hpp"
 #include "common/run_command.hpp"
 #include "model/json.hpp"
 #include "nav/room_scene.hpp"
-#include "replay/image_file.hpp"
-#include "replay/npy_file.hpp"
 #include "vision/image.hpp"
 
 namespace panonav {
@@ -41,11 +41,11 @@ class SectorsMaskCli : public ::testing::Test {
     std::filesystem::create_directories(dir_);
     const testing::Maps m = testing::render(bumper_room(), testing::Pose{}, 256, 128);
     const std::size_t shape[2] = {128, 256};
-    ASSERT_TRUE(replay::write_npy_f32(path("depth.npy"), shape, m.depth).is_ok());
-    ASSERT_TRUE(replay::write_png_gray(path("labels.png"), m.label_view()).is_ok());
+    ASSERT_TRUE(codecs::write_npy_f32(path("depth.npy"), shape, m.depth).is_ok());
+    ASSERT_TRUE(codecs::write_png_gray(path("labels.png"), m.label_view()).is_ok());
     // The exact body of the same scene ray-cast at 512 x 256.
     const testing::Maps fine = testing::render(bumper_room(), testing::Pose{}, 512, 256);
-    ASSERT_TRUE(replay::write_png_gray(path("body.png"), fine.body_view()).is_ok());
+    ASSERT_TRUE(codecs::write_png_gray(path("body.png"), fine.body_view()).is_ok());
   }
   void TearDown() override {
     if (!HasFailure()) std::filesystem::remove_all(dir_);
@@ -94,7 +94,7 @@ TEST_F(SectorsMaskCli, BadMaskImagesAreNamed) {
       v.row(y)[3 * x + 2] = 255;
     }
   }
-  ASSERT_TRUE(replay::write_png_rgb(path("painted.png"), rgb->view()).is_ok());
+  ASSERT_TRUE(codecs::write_png_rgb(path("painted.png"), rgb->view()).is_ok());
   const std::string head =
       kBin + " sectors " + path("depth.npy") + " " + path("labels.png") + " --config ";
   auto r = testing::run_command(head + config(path("painted.png")));
@@ -103,7 +103,7 @@ TEST_F(SectorsMaskCli, BadMaskImagesAreNamed) {
 
   // Another aspect ratio: a mask for another camera or crop.
   std::vector<std::uint8_t> square(256 * 256, 0);
-  ASSERT_TRUE(replay::write_png_gray(path("square.png"), {square.data(), 256, 256, 256}).is_ok());
+  ASSERT_TRUE(codecs::write_png_gray(path("square.png"), {square.data(), 256, 256, 256}).is_ok());
   r = testing::run_command(head + config(path("square.png")));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("self mask is 256x256, not the aspect ratio of the 256x128 maps"),

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "codecs/image_file.hpp"
 #include "depth_png.hpp"
 #include "ray_caster.hpp"
-#include "replay/image_file.hpp"
 #include "scene.hpp"
 #include "scene_writer.hpp"
 
@@ -79,7 +79,7 @@ TEST(SceneFiles, EmptyRoomFilesCarryDepthLabelsAndSectors) {
   for (const char* f : {"000007_rgb.png", "000007_depth.png", "000007_labels.png", "000007.json"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
-  auto labels = replay::read_image_file((dir / "000007_labels.png").string());
+  auto labels = codecs::read_image_file((dir / "000007_labels.png").string());
   ASSERT_TRUE(labels.is_ok()) << labels.status().to_string();
   EXPECT_EQ(labels->width(), 64);
   // Grey comes back in all three channels: the bottom row is floor, the top row ceiling.

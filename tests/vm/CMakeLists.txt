@@ -13,9 +13,9 @@ endfunction()
 
 if(TARGET panonav_linux)
   panonav_add_vm_test(vm_v4l2_test vm_v4l2_test.cpp vm_support.cpp
-                      LINK panonav_linux panonav_replay panonav_vision panonav_base)
+                      LINK panonav_linux panonav_can panonav_codecs panonav_vision panonav_base)
   panonav_add_vm_test(vm_socketcan_test vm_socketcan_test.cpp vm_support.cpp
-                      LINK panonav_linux panonav_replay panonav_vision panonav_base)
+                      LINK panonav_linux panonav_can panonav_codecs panonav_vision panonav_base)
   panonav_add_vm_test(vm_daemon_test vm_daemon_test.cpp vm_support.cpp
-                      LINK panonav_replay panonav_vision panonav_base)
+                      LINK panonav_can panonav_codecs panonav_vision panonav_base)
 endif()

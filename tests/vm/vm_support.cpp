@@ -18,7 +18,7 @@
 #include <sstream>
 #include <thread>
 
-#include "replay/can_log_bus.hpp"
+#include "can/can_log_bus.hpp"
 
 namespace panonav::vm {
 

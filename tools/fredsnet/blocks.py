@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""FreDSNet building blocks (FREDSNET_SPEC.md, "Building blocks").
+"""FreDSNet building blocks (docs/FREDSNET.md, "Building blocks").
 
 Module and attribute names are the checkpoint's state_dict prefixes, and the unused
 modules the published checkpoint carries are kept, so that it loads with strict=True.

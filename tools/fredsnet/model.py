@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""FreDSNet reference network (FREDSNET_SPEC.md, "The network"), widths from ModelConfig."""
+"""FreDSNet reference network (docs/FREDSNET.md, "Topology"), widths from ModelConfig."""
 
 from typing import Dict, List
 

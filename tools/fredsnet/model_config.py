@@ -11,7 +11,7 @@ FORMAT = "panonav.fredsnet"
 VERSION = 2
 BACKBONES = ("resnet18", "resnet34", "resnet50")
 
-# FREDSNET_SPEC.md, index order of the published 14-class model.
+# docs/FREDSNET.md, index order of the published 14-class model.
 SPEC_CLASS_NAMES = ["<UNK>", "beam", "board", "bookcase", "ceiling", "chair", "clutter",
                     "column", "door", "floor", "sofa", "table", "wall", "window"]
 

@@ -17,7 +17,7 @@ struct Panorama {
   int height = 0;
   std::vector<std::uint8_t> rgb;     // height x width x 3
   std::vector<float> depth;          // metres along the ray; +inf where nothing was hit
-  std::vector<std::uint8_t> labels;  // FREDSNET_SPEC.md class order
+  std::vector<std::uint8_t> labels;  // docs/FREDSNET.md class order
 };
 
 struct RayHit {

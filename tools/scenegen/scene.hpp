@@ -11,7 +11,7 @@
 
 namespace panonav::scenegen {
 
-// FREDSNET_SPEC.md class order.
+// docs/FREDSNET.md class order.
 enum Label : std::uint8_t {
   kUnknown = 0,
   kBeam = 1,

@@ -3,8 +3,8 @@
 
 #include <cstdio>
 
+#include "codecs/image_file.hpp"
 #include "depth_png.hpp"
-#include "replay/image_file.hpp"
 #include "scene_generator.hpp"
 #include "scene_json.hpp"
 
@@ -36,11 +36,11 @@ Status write_scene_files(const std::string& dir, int index, const Scene& scene,
   const std::string base = dir + "/" + scene_stem(index);
   const auto w = static_cast<std::size_t>(pano.width);
   const vision::ImageView rgb{pano.rgb.data(), pano.width, pano.height, w * 3};
-  PANONAV_RETURN_IF_ERROR(replay::write_png_rgb(base + "_rgb.png", rgb));
+  PANONAV_RETURN_IF_ERROR(codecs::write_png_rgb(base + "_rgb.png", rgb));
   PANONAV_RETURN_IF_ERROR(
       write_depth_png16(base + "_depth.png", pano.depth, pano.width, pano.height));
   const vision::GrayView labels{pano.labels.data(), pano.width, pano.height, w};
-  PANONAV_RETURN_IF_ERROR(replay::write_png_gray(base + "_labels.png", labels));
+  PANONAV_RETURN_IF_ERROR(codecs::write_png_gray(base + "_labels.png", labels));
   const auto sectors = exact_sectors(scene, options);
   return write_text(base + ".json", scene_json(scene, pano.width, pano.height, options, sectors));
 }

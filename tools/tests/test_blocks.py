@@ -84,7 +84,7 @@ class ResamplingTest(unittest.TestCase):
 
 
 def spectra_numpy(s: blocks.Spectra, x: np.ndarray) -> np.ndarray:
-    """FREDSNET_SPEC.md's Spectra, steps 1-6, in float64 numpy."""
+    """docs/FREDSNET.md's Spectra, steps 1-6, in float64 numpy."""
     def conv1x1(conv, t):
         w = conv.weight.detach().double().numpy()[:, :, 0, 0]
         return np.einsum("oc,chw->ohw", w, t) + conv.bias.detach().double().numpy()[:, None, None]

@@ -12,9 +12,9 @@
 #include <utility>
 
 #include "base/file_io.hpp"
-#include "replay/image_codecs.hpp"
+#include "codecs/image_codecs.hpp"
 
-namespace panonav::replay::detail {
+namespace panonav::codecs::detail {
 namespace {
 
 // Any one chunk libpng buffers whole (PLTE, tRNS, and whatever a later libpng reads itself):
@@ -240,4 +240,4 @@ Status encode_png_file(const std::string& path, const std::uint8_t* data, int wi
   return file.commit();
 }
 
-}  // namespace panonav::replay::detail
+}  // namespace panonav::codecs::detail

@@ -8,11 +8,11 @@
 #include <span>
 #include <string>
 
+#include "codecs/image_file.hpp"
 #include "panonav/status.hpp"
-#include "replay/image_file.hpp"
 #include "vision/image.hpp"
 
-namespace panonav::replay::detail {
+namespace panonav::codecs::detail {
 
 bool codecs_available();
 
@@ -33,4 +33,4 @@ Status too_large(const std::string& name, std::uint64_t width, std::uint64_t hei
 Status encode_png_file(const std::string& path, const std::uint8_t* data, int width, int height,
                        std::size_t row_stride, int channels, std::span<const std::string> inputs);
 
-}  // namespace panonav::replay::detail
+}  // namespace panonav::codecs::detail

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "replay/can_scan_sender.hpp"
+#include "can/can_scan_sender.hpp"
 
 #include <algorithm>
 #include <cstring>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "replay/npy_file.hpp"
+#include "codecs/npy_file.hpp"
 
 #include <bit>
 #include <cstring>
@@ -8,7 +8,7 @@
 
 #include "base/file_io.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 namespace {
 
 // Element bytes are copied as they are, which is right only on a little-endian host; every
@@ -315,4 +315,4 @@ Status write_npy_u8(const std::string& path, std::span<const std::size_t> shape,
   return write_output_file(path, *file, inputs);
 }
 
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

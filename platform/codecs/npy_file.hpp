@@ -12,7 +12,7 @@
 
 #include "panonav/status.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 
 enum class NpyDtype : std::uint8_t { kFloat32, kUint8 };
 
@@ -28,7 +28,7 @@ struct NpyArray {
 };
 
 // The largest .npy file read_npy reads unless told otherwise; a larger one is refused unread.
-// 256 MiB holds 64 Mi float32 elements: a depth map at 8192 x 4096 (replay/image_file.hpp's
+// 256 MiB holds 64 Mi float32 elements: a depth map at 8192 x 4096 (codecs/image_file.hpp's
 // pixel limit) twice over, or 13-class logits at 2048 x 1024. What panonav writes (depth and
 // logits at the network's size) is far smaller.
 inline constexpr std::uint64_t kMaxNpyFileBytes = std::uint64_t{256} << 20;
@@ -57,4 +57,4 @@ Status write_npy_f32(const std::string& path, std::span<const std::size_t> shape
 Status write_npy_u8(const std::string& path, std::span<const std::size_t> shape,
                     std::span<const std::uint8_t> data, std::span<const std::string> inputs = {});
 
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

@@ -12,7 +12,7 @@
 #include "panonav/status.hpp"
 #include "vision/image.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 
 enum class ImageFormat : std::uint8_t { kUnknown, kPng, kJpeg };
 
@@ -68,4 +68,4 @@ Status write_png_rgb(const std::string& path, vision::ImageView image,
 Status write_png_gray(const std::string& path, vision::GrayView image,
                       std::span<const std::string> inputs = {});
 
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

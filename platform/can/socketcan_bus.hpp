@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "linux/can_tx_queue.hpp"
+#include "can/can_tx_queue.hpp"
 #include "panonav/can_bus.hpp"
 #include "panonav/status.hpp"
 

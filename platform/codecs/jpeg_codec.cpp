@@ -11,10 +11,10 @@
 #include <jerror.h>
 #include <jpeglib.h>
 
-#include "replay/image_codecs.hpp"
+#include "codecs/image_codecs.hpp"
 #include "vision/mjpeg_decoder_warnings.hpp"
 
-namespace panonav::replay::detail {
+namespace panonav::codecs::detail {
 namespace {
 
 enum class Failure : std::uint8_t {
@@ -171,4 +171,4 @@ Result<vision::RgbImage> decode_jpeg(std::span<const std::uint8_t> bytes, const 
   return data_loss(name + ": corrupt JPEG: " + state.message);
 }
 
-}  // namespace panonav::replay::detail
+}  // namespace panonav::codecs::detail

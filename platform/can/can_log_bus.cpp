@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "replay/can_log_bus.hpp"
+#include "can/can_log_bus.hpp"
 
 #include <unistd.h>
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "replay/file_bytes.hpp"
+#include "codecs/file_bytes.hpp"
 
 #include "base/file_io.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 
 Result<std::vector<std::uint8_t>> read_file_bytes(const std::string& path,
                                                   std::uint64_t max_bytes) {
@@ -15,4 +15,4 @@ Status write_file_bytes(const std::string& path, std::span<const std::uint8_t> b
   return write_output_file(path, bytes, inputs);
 }
 
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

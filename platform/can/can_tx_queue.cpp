@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "linux/can_tx_queue.hpp"
+#include "can/can_tx_queue.hpp"
 
 namespace panonav {
 

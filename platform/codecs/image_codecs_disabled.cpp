@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Stand-ins for builds without PANONAV_WITH_IMAGE_IO (e.g. a cross build without the target's
 // libpng), so that callers link and get a clear error instead.
-#include "replay/image_codecs.hpp"
+#include "codecs/image_codecs.hpp"
 
-namespace panonav::replay::detail {
+namespace panonav::codecs::detail {
 namespace {
 
 Status no_codecs(const std::string& name) {
@@ -31,4 +31,4 @@ Status encode_png_file(const std::string& path, const std::uint8_t*, int, int, s
   return no_codecs(path);
 }
 
-}  // namespace panonav::replay::detail
+}  // namespace panonav::codecs::detail

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Whole-file reads and writes for the replay formats, with errors that name the file, following
-// base/file_io's rules. Load-time only: both allocate.
+// Whole-file reads and writes for the file codecs and the replay formats, with errors that name
+// the file, following base/file_io's rules. Load-time only: both allocate.
 #pragma once
 
 #include <cstdint>
@@ -10,7 +10,7 @@
 
 #include "panonav/status.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 
 // The bound read_file_bytes applies unless told otherwise: larger than any replay input panonav
 // writes or reads (an image file, a depth map, a timestamps file) is refused unread.
@@ -28,4 +28,4 @@ Result<std::vector<std::uint8_t>> read_file_bytes(const std::string& path,
 Status write_file_bytes(const std::string& path, std::span<const std::uint8_t> bytes,
                         std::span<const std::string> inputs = {});
 
-}  // namespace panonav::replay
+}  // namespace panonav::codecs

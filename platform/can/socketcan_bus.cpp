@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "linux/socketcan_bus.hpp"
+#include "can/socketcan_bus.hpp"
 
 #include <fcntl.h>
 #include <linux/can.h>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "replay/image_file.hpp"
+#include "codecs/image_file.hpp"
 
 #include <array>
 #include <cstdio>
@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "base/file_io.hpp"
-#include "replay/image_codecs.hpp"
+#include "codecs/image_codecs.hpp"
 
-namespace panonav::replay {
+namespace panonav::codecs {
 namespace {
 
 constexpr std::array<std::uint8_t, 8> kPngSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
@@ -124,4 +124,4 @@ Status write_png_gray(const std::string& path, vision::GrayView image,
                                  inputs);
 }
 
-}  // namespace panonav::replay
+}  // namespace panonav::codecs
