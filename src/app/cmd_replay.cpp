@@ -30,6 +30,7 @@
 #include "codecs/image_file.hpp"
 #include "eval/scene_meta.hpp"
 #include "eval/sector_errors.hpp"
+#include "kernels/dispatch.hpp"
 #include "vision/preprocessor.hpp"
 
 namespace panonav::app {
@@ -172,6 +173,8 @@ class Replayer {
       po.height = image.height();
       po.target_width = p_w();
       po.target_height = p_h();
+      // The engine's ISA for the preprocessing loops too, so that --isa picks both.
+      if (auto isa = kernels::parse_isa(engine_.isa_name())) po.isa = *isa;
       PANONAV_ASSIGN_OR_RETURN(vision::Preprocessor pre, vision::Preprocessor::create(po));
       pre_.emplace(std::move(pre));
     }

@@ -24,6 +24,7 @@
 #include "app/realtime.hpp"
 #include "app/self_mask_file.hpp"
 #include "app/systemd_notify.hpp"
+#include "kernels/dispatch.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 
@@ -108,6 +109,7 @@ int cmd_run(const Args& args) {
   if (Status s = log.start(); !s.is_ok()) return fail(s);
   PipelineOptions po = pipeline_options(*config, log);
   po.flush = bus->flush;
+  if (auto isa = kernels::parse_isa(engine->isa_name())) po.isa = *isa;
   auto perception = Perception::create(*engine, config->free_space);
   if (!perception) return fail(perception.status());
   auto pipeline = Pipeline::create(**camera, *perception, *bus->bus, po);

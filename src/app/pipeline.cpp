@@ -50,6 +50,7 @@ Result<std::unique_ptr<Pipeline>> Pipeline::create(Camera& camera, SceneInferenc
   po.target_width = inference.input_width();
   po.target_height = inference.input_height();
   po.filter = options.filter;
+  po.isa = options.isa;
   auto pre = vision::Preprocessor::create(po);
   if (!pre) {
     camera.stop();

@@ -28,6 +28,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "app/error_log.hpp"
@@ -36,6 +37,7 @@
 #include "app/scene_inference.hpp"
 #include "base/aligned_buffer.hpp"
 #include "can/can_scan_sender.hpp"
+#include "kernels/dispatch.hpp"
 #include "panonav/camera.hpp"
 #include "panonav/can_bus.hpp"
 #include "vision/preprocessor.hpp"
@@ -49,6 +51,9 @@ struct PipelineOptions {
   // from the moment next() returned the frame.
   bool camera_clock_monotonic = false;
   vision::PreprocessFilter filter = vision::PreprocessFilter::kAuto;
+  // The preprocessing loops' ISA: the engine's, so that --isa / model.isa pick both; unset:
+  // the process's choice (PANONAV_ISA, else the best this CPU runs).
+  std::optional<kernels::Isa> isa;
   CanScanSenderOptions can;
   std::chrono::milliseconds tx_timeout{50};
   double status_hz = 10.0;

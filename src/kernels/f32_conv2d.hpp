@@ -43,7 +43,3 @@ void f32_conv2d__scalar(const Conv2dParams& params, const Conv2dArgs& args, int 
 
 }  // namespace panonav::kernels
 
-// The packed API was declared in this header before it had its own; src/nn still reaches it
-// through here (kernels/conv2d.hpp and kernels/f32_conv2d.hpp). Drop once it includes
-// kernels/f32_conv2d_packed.hpp directly.
-#include "kernels/f32_conv2d_packed.hpp"  // IWYU pragma: export

@@ -11,7 +11,7 @@
 #include <span>
 #include <vector>
 
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 #include "nn/graph.hpp"
 #include "panonav/engine.hpp"
 

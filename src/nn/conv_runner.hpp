@@ -8,9 +8,9 @@
 
 #include "base/aligned_buffer.hpp"
 #include "base/thread_pool.hpp"
-#include "kernels/conv2d.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/f32_conv2d.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
 #include "kernels/s8_conv2d_packed.hpp"
 #include "nn/graph.hpp"
 #include "panonav/status.hpp"

@@ -14,7 +14,7 @@
 #include "base/aligned_buffer.hpp"
 #include "base/thread_pool.hpp"
 #include "fft/rfft2.hpp"
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 #include "kernels/s8_pointwise.hpp"
 #include "nn/calibration_observer.hpp"
 #include "nn/conv_runner.hpp"

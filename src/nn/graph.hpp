@@ -9,8 +9,9 @@
 #include <variant>
 #include <vector>
 
-#include "kernels/conv2d.hpp"
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_conv2d.hpp"
+#include "kernels/f32_conv2d_packed.hpp"
+#include "kernels/f32_pointwise.hpp"
 #include "kernels/s8_conv2d.hpp"
 #include "kernels/s8_pointwise.hpp"
 

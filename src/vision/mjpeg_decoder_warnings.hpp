@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Which libjpeg warnings end a decode, for the camera decoder (mjpeg_decoder.cpp) and the file
-// decoder (platform/replay/jpeg_codec.cpp) alike. libjpeg reports damaged data only as a
+// decoder (platform/codecs/jpeg_codec.cpp) alike. libjpeg reports damaged data only as a
 // warning and then makes something up (grey for data it could not decode, zeros for a bad code,
 // the standard tables for a lost one, a guessed colour space), so a decoder whose pixels steer a
 // robot treats every warning as fatal except those after which, by what libjpeg does next, no

@@ -19,7 +19,7 @@ TEST(EnginePlan, PublishedModelHas50Point25GigaMacs) {
 }
 
 TEST(EnginePlan, LightConfigurationsMatchTargetsTable) {
-  // TARGETS.md: ResNet-18 backbone, FourierBlocks at its widths, latent 256, decoder tail
+  // docs/TARGETS.md: ResNet-18 backbone, FourierBlocks at its widths, latent 256, decoder tail
   // 32/16, heads 64: 8.82 GMAC; with tail 16/16 and heads 32: 7.94 GMAC.
   FredsnetConfig c;
   c.backbone = Backbone::kResNet18;

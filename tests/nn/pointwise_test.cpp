@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/npy.hpp"
-#include "kernels/pointwise.hpp"
+#include "kernels/f32_pointwise.hpp"
 
 namespace panonav::kernels {
 namespace {
