@@ -110,6 +110,11 @@ if(PANONAV_WITH_IMAGE_IO)
   add_subdirectory(tools/scenegen)
 endif()
 
+# The integer spectral path, outside the library (tools/spectral_study/CMakeLists.txt).
+if(PANONAV_BUILD_TESTS OR PANONAV_BUILD_BENCHMARKS)
+  add_subdirectory(tools/spectral_study)
+endif()
+
 enable_testing()
 if(PANONAV_BUILD_TESTS)
   add_subdirectory(tests)

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Writes the fixed-point spectral path fixtures: int8 inputs through the integer model
 (tools/fredsnet/qfft.py), which tests/fft/fixed_fixture_test.cpp recomputes with the C++
-kernels (src/fft/fixed_rfft2.cpp, spectral_s8.cpp) and compares bit for bit.
+kernels (tools/spectral_study/fixed_rfft2.cpp, spectral_s8.cpp) and compares bit for bit.
 
     make_fixed_fft_fixture.py [--out tests/fixtures/fixed_fft]
 

@@ -22,9 +22,9 @@
 
 #include "base/aligned_buffer.hpp"
 #include "base/thread_pool.hpp"
-#include "fft/fixed_rfft2.hpp"
+#include "spectral_study/fixed_rfft2.hpp"
 #include "fft/rfft2.hpp"
-#include "fft/spectral_s8.hpp"
+#include "spectral_study/spectral_s8.hpp"
 
 namespace {
 

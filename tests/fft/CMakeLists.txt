@@ -13,4 +13,4 @@ target_link_libraries(fft_timing PRIVATE panonav_fft panonav_base panonav_warnin
 # Python integer model's fixtures, and the allocation counter.
 panonav_add_test(fixed_fft_test
   fixed_rfft2_test.cpp fixed_fixture_test.cpp ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
-  LINK panonav_fft panonav_base)
+  LINK panonav_spectral_study panonav_fft panonav_base)

@@ -13,8 +13,8 @@
 #include "base/aligned_buffer.hpp"
 #include "common/alloc_counter.hpp"
 #include "common/npy.hpp"
-#include "fft/fixed_rfft2.hpp"
-#include "fft/spectral_s8.hpp"
+#include "spectral_study/fixed_rfft2.hpp"
+#include "spectral_study/spectral_s8.hpp"
 
 namespace panonav::fft {
 namespace {

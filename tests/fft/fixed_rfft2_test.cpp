@@ -17,7 +17,7 @@
 #include "base/aligned_buffer.hpp"
 #include "common/alloc_counter.hpp"
 #include "dft_reference.hpp"
-#include "fft/fixed_rfft2.hpp"
+#include "spectral_study/fixed_rfft2.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/s8_requant.hpp"
 

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Integer model of panonav's fixed-point spectral path (docs/QUANTISATION.md, "The spectral
-path: float island vs integer"), in numpy int64, bit for bit what src/fft/fixed_rfft2.cpp and
-src/fft/spectral_s8.cpp compute (tests/fft/fixed_fixture_test.cpp checks that on fixtures
+path: float island vs integer"), in numpy int64, bit for bit what tools/spectral_study/fixed_rfft2.cpp and
+tools/spectral_study/spectral_s8.cpp compute (tests/fft/fixed_fixture_test.cpp checks that on fixtures
 written by tools/make_fixed_fft_fixture.py).
 
 The transform:

@@ -3,7 +3,7 @@
 integer"): real inputs of every Spectra block of a model, and the SQNR against fp32 of
 
 - the float island: int8 input dequantised, fp32 rfft2 / midConv / irfft2, r + a requantised;
-- the integer path (fredsnet.qfft, bit-exact with src/fft/fixed_rfft2.cpp and spectral_s8.cpp)
+- the integer path (fredsnet.qfft, bit-exact with tools/spectral_study/fixed_rfft2.cpp and spectral_s8.cpp)
   with per band int8 spectrum scales calibrated from data, for several band layouts;
 - the naive integer path: the same with one int8 scale for the whole spectrum.
 

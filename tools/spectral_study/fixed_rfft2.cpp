@@ -3,7 +3,7 @@
 // FFT and the real/complex split, then columns; the inverse in reverse), the same gathering of
 // channel blocks into lanes, with int32 data and int64 products. See fixed_rfft2.hpp for the
 // scaling and rounding rules; tools/fredsnet/qfft.py is the same computation in numpy.
-#include "fft/fixed_rfft2.hpp"
+#include "spectral_study/fixed_rfft2.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "fft/spectral_s8.hpp"
+#include "spectral_study/spectral_s8.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
-#include "fft/fixed_rfft2.hpp"
+#include "spectral_study/fixed_rfft2.hpp"
 
 namespace panonav::fft {
 
