@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <utility>
 
@@ -146,6 +147,17 @@ Result<CanLogBus> CanLogBus::create_writer(const std::string& path, std::string 
   if (iface.empty() || iface.size() > 16 || iface.find(' ') != std::string::npos) {
     return invalid_argument("CAN log: interface name '" + iface +
                             "' must be 1..16 characters without spaces");
+  }
+  // A missing folder is made (config/replay.yaml logs to out/run/ of a fresh checkout): a log
+  // that cannot start is a daemon that cannot start.
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::exists(parent, ec)) {
+    std::filesystem::create_directories(parent, ec);
+    if (ec) {
+      return io_error("CAN log: " + path + ": cannot make its folder " + parent.string() + ": " +
+                      ec.message());
+    }
   }
   // Never through a symlink, only onto a regular file; send() writes with write(2) on its
   // descriptor, so the stream's buffer is never used.

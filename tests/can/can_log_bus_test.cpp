@@ -109,10 +109,24 @@ TEST(CanLogBus, WriteThenReadBack) {
   std::filesystem::remove(path);
 }
 
+TEST(CanLogBus, AMissingFolderIsMadeAndOneThatCannotBeIsNamed) {
+  const auto root = temp_path("folders");
+  std::filesystem::remove_all(root);
+  const std::string nested = (root / "out" / "run" / "can.log").string();
+  auto w = CanLogBus::create_writer(nested, "can0");
+  ASSERT_TRUE(w.is_ok()) << w.status().to_string();
+  EXPECT_TRUE(w->send(frame(0x301, {1, 2})).is_ok());
+  EXPECT_TRUE(std::filesystem::is_regular_file(nested));
+  // A regular file where the folder should be: nothing can make it.
+  { std::ofstream(root / "plain") << "x"; }
+  const std::string blocked = (root / "plain" / "x.log").string();
+  auto b = CanLogBus::create_writer(blocked, "can0");
+  EXPECT_EQ(b.status().code(), panonav::StatusCode::kIoError);
+  EXPECT_NE(b.status().message().find(blocked), std::string::npos) << b.status().message();
+  std::filesystem::remove_all(root);
+}
+
 TEST(CanLogBus, ErrorsNameTheFile) {
-  auto w = CanLogBus::create_writer("/nonexistent-dir/x.log", "can0");
-  EXPECT_EQ(w.status().code(), panonav::StatusCode::kIoError);
-  EXPECT_NE(w.status().message().find("/nonexistent-dir/x.log"), std::string::npos);
   EXPECT_EQ(CanLogBus::create_writer("/tmp/x.log", "has space").status().code(),
             panonav::StatusCode::kInvalidArgument);
   const auto path = temp_path("bad.log");

@@ -389,3 +389,36 @@ TEST(RunCli, TellsSystemdReadyWatchdogAndStopping) {
 
 }  // namespace
 }  // namespace panonav_test
+
+namespace panonav_test {
+namespace {
+
+// config/replay.yaml as its header says to run it, from a checkout (here a folder whose data/
+// and models/ are the source tree's): frames from the sample scenes, CAN frames into
+// out/run/can.log (its folder made), a stats line each second, the STOP scan last on Ctrl-C.
+TEST(RunCli, TheReplayConfigurationRunsAnywhere) {
+  const std::string dir = temp_dir("replay_yaml");
+  const std::string src = PANONAV_SOURCE_DIR;
+  std::filesystem::create_directory_symlink(src + "/data", dir + "/data");
+  std::filesystem::create_directory_symlink(src + "/models", dir + "/models");
+  const auto r = panonav::testing::run_command("cd " + dir + " && timeout -s INT 3 " + kBin +
+                                               " run --config " + src + "/config/replay.yaml");
+  // timeout(1) exits 124 when it had to send the signal; the daemon's own status is not seen.
+  EXPECT_EQ(r.code, 124) << r.out;
+  EXPECT_NE(r.out.find("running: camera replay data/scenes, model "
+                       "models/demo-lite-int8.safetensors"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("CAN log out/run/can.log (as can0)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stats 1.0 s: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("SIGINT: stopping"), std::string::npos) << r.out;
+  int bad = 0;
+  const Decoded d = decode(read_log(dir + "/out/run/can.log", &bad));
+  EXPECT_EQ(bad, 0);
+  ASSERT_GE(d.scans.size(), 5u) << r.out;
+  ASSERT_FALSE(d.events.empty());
+  EXPECT_TRUE(d.events.back().is_scan && is_stop(d.events.back().scan));
+}
+
+}  // namespace
+}  // namespace panonav_test
