@@ -12,3 +12,16 @@ cmake -S tests/package -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$tmp/pre
 cmake --build "$tmp/consumer" >/dev/null
 "$tmp/consumer/consumer" tests/fixtures/parity/tiny50/model.safetensors
 echo "package check: find_package(panonav) consumer built and ran"
+# The installed program runs the main job from anywhere with its installed model and frames,
+# and holds no path of the build or source tree.
+if [ -x "$tmp/prefix/bin/panonav" ]; then
+  if grep -q -a -F "$PWD" "$tmp/prefix/bin/panonav"; then
+    echo "package check: the installed panonav holds the build path $PWD" >&2
+    exit 1
+  fi
+  (cd "$tmp" && "$tmp/prefix/bin/panonav" --version >/dev/null &&
+    "$tmp/prefix/bin/panonav" replay --out "$tmp/replay" --threads 2 >"$tmp/replay.txt")
+  grep -q "8 frames: latency" "$tmp/replay.txt"
+  grep -q "share/panonav/models/demo-lite-int8.safetensors" "$tmp/replay.txt"
+  echo "package check: the installed panonav replays its installed sample frames from $tmp"
+fi

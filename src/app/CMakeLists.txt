@@ -37,7 +37,7 @@ endif()
 add_executable(panonav_cli main.cpp cli_args.cpp cli_help.cpp command_specs.cpp json_text.cpp
                cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp sectors_report.cpp cmd_eval.cpp cmd_record.cpp
                cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp cmd_inspect.cpp cmd_version.cpp
-               cmd_mask.cpp network_input.cpp scene_options.cpp
+               cmd_mask.cpp network_input.cpp scene_options.cpp data_dir.cpp
                fma_peak.cpp int8_peak.cpp)
 # What `panonav --version` reports, on its one source file only (a new version recompiles
 # that file alone). No path and no git state: two builds of one tree print the same.
@@ -68,7 +68,19 @@ set_property(SOURCE cmd_version.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 set_target_properties(panonav_cli PROPERTIES OUTPUT_NAME panonav
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(panonav_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/platform)
-# replay falls back to the test model of a source checkout while models/ has no demo model.
-target_compile_definitions(panonav_cli PRIVATE PANONAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Where the installed data lies relative to the installed program (bin/ -> share/panonav), so
+# that the program finds its model and sample frames wherever the tree was installed and
+# records no build path (app/data_dir.cpp).
+file(RELATIVE_PATH panonav_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/panonav)
+target_compile_definitions(panonav_cli PRIVATE PANONAV_DATA_FROM_BIN="${panonav_data_from_bin}")
 target_link_libraries(panonav_cli PRIVATE panonav_daemon panonav panonav_warnings)
 install(TARGETS panonav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# What `panonav replay` with no --model / --frames runs, and the configurations, beside it.
+install(FILES ${PROJECT_SOURCE_DIR}/models/demo-lite-int8.safetensors
+              ${PROJECT_SOURCE_DIR}/models/demo-lite.safetensors ${PROJECT_SOURCE_DIR}/models/README.md
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/panonav/models)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/panonav/data)
+install(FILES ${PROJECT_SOURCE_DIR}/config/panonav.yaml ${PROJECT_SOURCE_DIR}/config/replay.yaml
+              ${PROJECT_SOURCE_DIR}/firmware_if/panonav.dbc
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/panonav)

@@ -19,6 +19,7 @@
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
 #include "app/daemon_config.hpp"
+#include "app/data_dir.hpp"
 #include "app/latency_histogram.hpp"
 #include "app/overlay.hpp"
 #include "app/perception.hpp"
@@ -42,20 +43,12 @@ constexpr const char* kDefaultModel = "models/demo-lite-int8.safetensors";
 // Replayed frames are stamped as if they came at 30 frames per second.
 constexpr std::uint64_t kFrameNs = 33333333;
 
-bool exists(const std::string& p) {
-  std::error_code ec;
-  return std::filesystem::exists(p, ec);
-}
-
 Result<std::string> resolve_model(const Args& args, const std::optional<DaemonConfig>& config) {
   if (args.has("model")) return args.get("model");
   if (config && config->model.path != ModelConfig().path) return config->model.path;
-  for (const char* root : {".", PANONAV_SOURCE_DIR}) {
-    const std::string p = std::string(root) + "/" + kDefaultModel;
-    if (exists(p)) return p;
-  }
-  return not_found(std::string("the default model ") + kDefaultModel +
-                   " is missing (run from the source tree, or pass --model FILE)");
+  if (std::string p = find_data_file(kDefaultModel); !p.empty()) return p;
+  return not_found(std::string("the default model ") + kDefaultModel + " is neither here nor in " +
+                   installed_data_dir() + " (run from the source tree, or pass --model FILE)");
 }
 
 double bearing_deg(const SectorScan& scan, int i) {
@@ -230,7 +223,12 @@ int cmd_replay(const Args& args) {
   if (!threads) return fail(threads.status());
   auto model_path = resolve_model(args, config);
   if (!model_path) return fail(model_path.status());
-  auto frames = list_replay_frames(args.get("frames"));
+  // The default folder, data/scenes, from here or from the installed tree.
+  std::string frames_dir = args.get("frames");
+  if (!args.has("frames")) {
+    if (std::string d = find_data_file(frames_dir); !d.empty()) frames_dir = d;
+  }
+  auto frames = list_replay_frames(frames_dir);
   if (!frames) return fail(frames.status());
   const std::string out = args.get("out");
   std::error_code ec;
@@ -256,7 +254,7 @@ int cmd_replay(const Args& args) {
   CanScanSender sender(*bus, so);
 
   std::printf("replay: %zu frames from %s, model %s (%dx%d, %d thread(s), %s)\n", frames->size(),
-              args.get("frames").c_str(), model_path->c_str(), model->config().input_w,
+              frames_dir.c_str(), model_path->c_str(), model->config().input_w,
               model->config().input_h, engine->threads(), engine->isa_name());
   // The mask image once, at the model's map size: FreeSpace is rebuilt per scene, the body is
   // not, and a missing mask is the run's error, not every frame's.
