@@ -19,6 +19,7 @@ option(PANONAV_BUILD_BENCHMARKS "Build the micro-benchmarks (plain timing progra
 option(PANONAV_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 option(PANONAV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PANONAV_LONG_TESTS "Register the long tests (published model at 512x256)" OFF)
+option(PANONAV_PACKAGE "The Debian package with CPack (cmake/Packaging.cmake, scripts/package.sh)" OFF)
 # The daemon's systemd integration (Type=notify, watchdog) is on wherever libsystemd is found.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
@@ -145,3 +146,8 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/panonavConfigVersion.cmak
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/panonavConfig.cmake ${PROJECT_BINARY_DIR}/panonavConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav)
+
+# The Debian package (scripts/package.sh): its extra files and the CPack settings.
+if(PANONAV_PACKAGE)
+  include(cmake/Packaging.cmake)
+endif()

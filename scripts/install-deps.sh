@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Installs the Debian packages panonav builds, tests and cross-compiles with (run as root).
-# Usage: scripts/install-deps.sh [--cross] [--fuzz]
+# Usage: scripts/install-deps.sh [--cross] [--fuzz] [--package]
 set -euo pipefail
 pkgs=(cmake ninja-build g++ ccache pkg-config libgtest-dev googletest libbenchmark-dev
       libeigen3-dev libpng-dev libjpeg-dev libcamera-dev libyaml-cpp-dev libsystemd-dev python3-torch
-      python3-numpy python3-pil can-utils iproute2)
+      python3-numpy python3-pil can-utils iproute2 dpkg-dev file)
 for arg in "$@"; do
   case "$arg" in
     --cross) pkgs+=(g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libnewlib-arm-none-eabi) ;;
     --fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
+    # scripts/check-deb.sh: systemd-analyze verify and systemd-sysusers on the installed package.
+    --package) pkgs+=(systemd) ;;
     *) echo "install-deps.sh: unknown option '$arg'" >&2; exit 2 ;;
   esac
 done
