@@ -37,7 +37,7 @@ endif()
 add_executable(panonav_cli main.cpp cli_args.cpp cli_help.cpp command_specs.cpp json_text.cpp
                cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp sectors_report.cpp cmd_eval.cpp cmd_record.cpp
                cmd_replay.cpp cmd_run.cpp cmd_calibrate.cpp cmd_inspect.cpp cmd_version.cpp
-               cmd_mask.cpp network_input.cpp scene_options.cpp data_dir.cpp
+               cmd_mask.cpp network_input.cpp ply_file.cpp scene_options.cpp data_dir.cpp
                fma_peak.cpp int8_peak.cpp)
 # What `panonav --version` reports, on its one source file only (a new version recompiles
 # that file alone). No path and no git state: two builds of one tree print the same.

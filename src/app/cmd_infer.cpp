@@ -2,7 +2,9 @@
 // `panonav infer MODEL IMAGE --out DIR [--threads N] [--isa NAME] [--resize FILTER]`: one panorama
 // through the engine, writing DIR/depth.npy (H x W, metres), DIR/logits.npy (C x H x W, as the
 // network outputs them), DIR/labels.png (class ids), DIR/depth.png (colour map) and
-// DIR/semantic.png (class colours).
+// DIR/semantic.png (class colours). With --cloud FILE.ply also the frame as a coloured point
+// cloud in the robot frame (app/ply_file.hpp), with the mount of --config and the depth scale
+// FreeSpace fits to this frame, as the sectors would use them.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,9 +17,13 @@
 #include "app/cli_args.hpp"
 #include "app/commands.hpp"
 #include "app/network_input.hpp"
+#include "app/ply_file.hpp"
+#include "app/self_mask_file.hpp"
 #include "base/file_io.hpp"
 #include "codecs/image_file.hpp"
 #include "codecs/npy_file.hpp"
+#include "nav/free_space.hpp"
+#include "nav/free_space_config.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 #include "vision/colormap.hpp"
@@ -74,6 +80,36 @@ Status write_outputs(const std::string& dir, const InferenceOutputs& out,
   return codecs::write_png_rgb(dir + "/depth.png", depth_rgb.view(), inputs);
 }
 
+// The cloud with the sectors' own mount and depth scale: FreeSpace runs on the outputs so the
+// points are where the sectors put them (docs/SECTORS.md, "Depth scale").
+Result<float> write_cloud_file(const std::string& path, nav::FreeSpaceOptions options,
+                               const InferenceOutputs& out, const std::vector<float>& input,
+                               const FredsnetConfig& cfg, CloudColors colors,
+                               std::span<const std::string> inputs) {
+  if (colors == CloudColors::kRgb && (cfg.input_w != out.width || cfg.input_h != out.height)) {
+    return invalid_argument("--cloud-colors rgb needs maps the network input's size");
+  }
+  std::vector<std::uint8_t> mask;
+  PANONAV_RETURN_IF_ERROR(attach_self_mask(options, out.width, out.height, &mask));
+  PANONAV_ASSIGN_OR_RETURN(nav::FreeSpace fs,
+                           nav::FreeSpace::create(options, out.width, out.height));
+  const auto W = static_cast<std::size_t>(out.width);
+  const vision::DepthView depth{out.depth, out.width, out.height, W};
+  const vision::LabelView labels{out.labels, out.width, out.height, W};
+  SectorScan scan;
+  PANONAV_RETURN_IF_ERROR(fs.compute(depth, labels, scan));
+  CloudFrame frame;
+  frame.depth = depth;
+  frame.labels = labels;
+  frame.rgb = input.data();
+  frame.mount = options;
+  frame.depth_scale = fs.diagnostics().depth_scale;
+  PANONAV_ASSIGN_OR_RETURN(std::size_t points, write_cloud(path, frame, colors, inputs));
+  std::printf("cloud: %zu points, depth scale %.3f -> %s\n", points,
+              static_cast<double>(frame.depth_scale), path.c_str());
+  return frame.depth_scale;
+}
+
 }  // namespace
 
 int cmd_infer(const Args& args) {
@@ -84,8 +120,31 @@ int cmd_infer(const Args& args) {
   const std::string& model_path = args.positional()[0];
   const std::string& image_path = args.positional()[1];
   const std::string dir = args.get("out");
-  const std::string inputs[] = {model_path, image_path};
+  const std::string cloud = args.get("cloud");
+  auto colors = parse_cloud_colors(args.get("cloud-colors"));
+  if (!colors) return usage_error(colors.status(), args.spec());
+  nav::FreeSpaceOptions mount;
+  if (args.has("config")) {
+    auto o = nav::read_free_space_config(args.get("config"));
+    if (!o) return fail(o.status());
+    mount = *o;
+  }
+  const std::string config = args.get("config");
+  std::vector<std::string> inputs = {model_path, image_path};
+  if (args.has("config")) inputs.push_back(config);
+  if (!mount.self_mask_image.empty()) inputs.push_back(mount.self_mask_image);
   if (Status s = check_outputs(dir, inputs); !s) return fail(s);
+  if (args.has("cloud")) {
+    if (Status s = check_output_path(cloud, inputs); !s) return fail(s);
+    // Nor onto one of the other outputs, which would be replaced after the cloud was written.
+    std::error_code ec;
+    const auto target = std::filesystem::weakly_canonical(cloud, ec);
+    for (const char* name : kOutputs) {
+      if (!ec && target == std::filesystem::weakly_canonical(dir + "/" + name, ec)) {
+        return fail(invalid_argument("--cloud " + cloud + " is one of the outputs in " + dir));
+      }
+    }
+  }
 
   auto model = Model::load(model_path);
   if (!model) return fail(model.status());
@@ -112,6 +171,10 @@ int cmd_infer(const Args& args) {
   std::filesystem::create_directories(dir, ec);
   if (ec) return fail(io_error("cannot create output folder '" + dir + "': " + ec.message()));
   if (Status s = write_outputs(dir, out, inputs); !s) return fail(s);
+  if (args.has("cloud")) {
+    auto written = write_cloud_file(cloud, mount, out, input, cfg, *colors, inputs);
+    if (!written) return fail(written.status());
+  }
 
   // A one-line summary: time, depth range and the most common classes.
   const std::size_t n = static_cast<std::size_t>(out.height) * out.width;

@@ -3,7 +3,8 @@
 // every frame of a folder through the daemon's per-frame path (preprocess, inference, sectors,
 // CAN encoding), one after the other so that none is dropped. Prints one line per frame,
 // writes OUTDIR/can.log (`candump -L` format: canplayer replays it onto a bus) and
-// OUTDIR/NNNNNN_overlay.png, and scores the sectors where a scene has ground truth.
+// OUTDIR/NNNNNN_overlay.png, and scores the sectors where a scene has ground truth. With
+// --cloud also OUTDIR/NNNNNN_cloud.ply, the frame in the robot frame (app/ply_file.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include "app/latency_histogram.hpp"
 #include "app/overlay.hpp"
 #include "app/perception.hpp"
+#include "app/ply_file.hpp"
 #include "app/replay_frames.hpp"
 #include "app/scene_options.hpp"
 #include "app/self_mask_file.hpp"
@@ -88,8 +90,10 @@ bool same_options(const nav::FreeSpaceOptions& a, const nav::FreeSpaceOptions& b
 
 class Replayer {
  public:
-  Replayer(Engine& engine, nav::FreeSpaceOptions base, CanScanSender& sender, std::string out)
-      : engine_(engine), base_(base), sender_(sender), out_(std::move(out)) {}
+  // cloud: also each frame's point cloud, coloured so.
+  Replayer(Engine& engine, nav::FreeSpaceOptions base, CanScanSender& sender, std::string out,
+           std::optional<CloudColors> cloud)
+      : engine_(engine), base_(base), sender_(sender), out_(std::move(out)), cloud_(cloud) {}
 
   Status frame(std::size_t index, const ReplayFrame& f) {
     PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, codecs::read_image_file(f.image));
@@ -134,7 +138,19 @@ class Replayer {
     char name[32];
     std::snprintf(name, sizeof name, "/%06zu_overlay.png", index);
     const std::string inputs[] = {f.image};
-    return codecs::write_png_rgb(out_ + name, canvas.view(), inputs);
+    PANONAV_RETURN_IF_ERROR(codecs::write_png_rgb(out_ + name, canvas.view(), inputs));
+    if (!cloud_) return Status::ok();
+    // The scene's mount (options) and the scale this frame's sectors used.
+    const InferenceOutputs& o = perception_->outputs();
+    const auto ow = static_cast<std::size_t>(o.width);
+    CloudFrame frame;
+    frame.depth = {o.depth, o.width, o.height, ow};
+    frame.labels = {o.labels, o.width, o.height, ow};
+    frame.rgb = o.width == w && o.height == h ? input_.data() : nullptr;
+    frame.mount = options;
+    frame.depth_scale = perception_->diagnostics().depth_scale;
+    std::snprintf(name, sizeof name, "/%06zu_cloud.ply", index);
+    return write_cloud(out_ + name, frame, *cloud_, inputs).status();
   }
 
   void summary(std::size_t frames) const {
@@ -201,6 +217,7 @@ class Replayer {
   nav::FreeSpaceOptions base_;
   CanScanSender& sender_;
   std::string out_;
+  std::optional<CloudColors> cloud_;
   std::optional<Perception> perception_;
   std::optional<vision::Preprocessor> pre_;
   std::vector<float> input_;
@@ -230,6 +247,12 @@ int cmd_replay(const Args& args) {
   }
   auto frames = list_replay_frames(frames_dir);
   if (!frames) return fail(frames.status());
+  std::optional<CloudColors> cloud;
+  if (args.has("cloud") || args.has("cloud-colors")) {
+    auto colors = parse_cloud_colors(args.get("cloud-colors"));
+    if (!colors) return usage_error(colors.status(), args.spec());
+    if (args.has("cloud")) cloud = *colors;
+  }
   const std::string out = args.get("out");
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -264,7 +287,7 @@ int cmd_replay(const Args& args) {
       !s) {
     return fail(s);
   }
-  Replayer replayer(*engine, base, sender, out);
+  Replayer replayer(*engine, base, sender, out, cloud);
   // A frame that cannot be processed is named, skipped and counted; the frames after it still
   // run, the stop scan still ends can.log, and the exit status says that frames were skipped.
   std::size_t skipped = 0;

@@ -26,6 +26,13 @@ constexpr OptionSpec kLimit{.name = "limit",
                             .min = 1,
                             .max = 100000000};
 
+constexpr OptionSpec kCloudColors{.name = "cloud-colors",
+                                  .value = "rgb|semantic",
+                                  .help =
+                                      "the cloud's colours: the network input's pixels, or "
+                                      "the class colours of semantic.png",
+                                  .fallback = "rgb"};
+
 constexpr OperandSpec kModel{.name = "MODEL",
                              .help = "a panonav model file (.safetensors, fp32 or int8)"};
 constexpr OperandSpec kScenes{.name = "DIR", .help = "a panonav-scenegen folder of scenes"};
@@ -43,6 +50,15 @@ constexpr OptionSpec kInferOptions[] = {
      .value = "bicubic|bilinear|area",
      .help = "filter that scales the image to the model's input size",
      .fallback = "bicubic"},
+    {.name = "cloud",
+     .value = "FILE.ply",
+     .help = "also write the frame as a coloured point cloud in the robot frame (binary PLY), "
+             "depth scaled as the sectors scale it"},
+    kCloudColors,
+    {.name = "config",
+     .value = "FILE",
+     .help = "free-space options file for the cloud's mount (docs/SECTORS.md)",
+     .default_note = "the built-in options: 0.5 m high, level"},
 };
 
 constexpr OperandSpec kBenchOperands[] = {kModel};
@@ -238,6 +254,11 @@ constexpr OptionSpec kReplayOptions[] = {
      .value = "FILE",
      .help = "daemon configuration: ISA, CAN ids and sector options (docs/CONFIG.md)",
      .default_note = "the built-in configuration"},
+    {.name = "cloud",
+     .value = "",
+     .help = "also write each frame as a coloured point cloud, NNNNNN_cloud.ply (binary PLY, "
+             "robot frame, the frame's mount and depth scale)"},
+    kCloudColors,
 };
 
 constexpr OptionSpec kRunOptions[] = {

@@ -25,6 +25,8 @@ class Perception final : public SceneInference {
   // The last run()'s network outputs, valid until the next run().
   const InferenceOutputs& outputs() const { return outputs_; }
   const nav::FreeSpaceOptions& options() const { return free_space_.options(); }
+  // The last run()'s depth scale and mount check (for `panonav replay --cloud`).
+  const nav::FreeSpaceDiagnostics& diagnostics() const { return free_space_.diagnostics(); }
   int input_width() const override { return engine_->config().input_w; }
   int input_height() const override { return engine_->config().input_h; }
   int sectors() const override { return free_space_.options().sectors; }

@@ -15,6 +15,13 @@ if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
   target_include_directories(cli_mask_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
   target_compile_definitions(cli_mask_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
   add_dependencies(cli_mask_test panonav_cli)
+  # `infer --cloud` and `replay --cloud` read back by an independent PLY reader (numpy; label
+  # python, so sanitiser and cross stages that run -L unit leave it out).
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_test(NAME ply_cloud COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/tests/test_ply_cloud.py
+                                    $<TARGET_FILE:panonav_cli>)
+    set_tests_properties(ply_cloud PROPERTIES LABELS python TIMEOUT 300)
+  endif()
 endif()
 if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
   panonav_add_test(int8_cli_test int8_cli_test.cpp)

@@ -479,12 +479,12 @@ TEST(Cli, EveryCommandsHelpListsEveryOptionItAccepts) {
 // (or from the help) fails here too.
 TEST(Cli, HelpListsTheOptionsTheCommandsUse) {
   const std::pair<std::string, std::set<std::string>> expected[] = {
-      {"infer", {"out", "threads", "isa", "resize"}},
+      {"infer", {"out", "threads", "isa", "resize", "cloud", "cloud-colors", "config"}},
       {"bench", {"threads", "frames", "isa", "peak", "json"}},
       {"eval", {"json", "threads", "limit", "sectors-config", "isa", "truth"}},
       {"inspect", {"json", "threads", "isa"}},
       {"record", {"device", "frames", "out", "format", "width", "height", "buffers"}},
-      {"replay", {"model", "frames", "out", "threads", "config"}},
+      {"replay", {"model", "frames", "out", "threads", "config", "cloud", "cloud-colors"}},
       {"sectors", {"config", "json", "plot"}},
       {"mask",
        {"out", "frames", "painted", "size", "threshold", "open", "close", "every", "limit", "color",

@@ -2,7 +2,7 @@
 panonav_add_test(nav_test free_space_test.cpp free_space_fusion_test.cpp self_mask_test.cpp
                  mount_check_test.cpp sector_fusion_test.cpp free_space_config_test.cpp
                  laser_scan_test.cpp polar_plot_test.cpp temporal_filter_test.cpp
-                 footprint_test.cpp
+                 footprint_test.cpp point_cloud_test.cpp
                  ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp
                  LINK panonav_nav panonav_base)
 
