@@ -137,6 +137,12 @@ install(TARGETS panonav EXPORT panonavTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/panonav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The motor controller's side of the CAN protocol, freestanding C99: panonav::firmware_if.
+install(TARGETS panonav_firmware_if EXPORT panonavTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES firmware_if/panonav_can.h firmware_if/scan_assembler.h firmware_if/motor_guard.h
+              firmware_if/panonav.dbc
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/panonav/firmware_if)
 install(EXPORT panonavTargets NAMESPACE panonav:: FILE panonavTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav)
 configure_package_config_file(cmake/panonavConfig.cmake.in

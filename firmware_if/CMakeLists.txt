@@ -17,7 +17,11 @@ set_target_properties(panonav_firmware_if_objects PROPERTIES C_STANDARD 99 C_STA
 target_compile_options(panonav_firmware_if_objects PRIVATE -std=c99 -Wall -Wextra -Werror
                        -pedantic -Wshadow -Wconversion -Wdouble-promotion)
 add_library(panonav_firmware_if STATIC $<TARGET_OBJECTS:panonav_firmware_if_objects>)
-target_include_directories(panonav_firmware_if PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Installed with panonav as panonav::firmware_if, headers in include/panonav/firmware_if
+# (the root CMakeLists.txt installs it; examples/motor_guard uses it).
+target_include_directories(panonav_firmware_if PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:include/panonav/firmware_if>)
+set_target_properties(panonav_firmware_if PROPERTIES EXPORT_NAME firmware_if)
 
 if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR AND PANONAV_BUILD_TESTS)
   if(NOT CMAKE_CROSSCOMPILING)

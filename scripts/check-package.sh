@@ -24,4 +24,12 @@ if [ -x "$tmp/prefix/bin/panonav" ]; then
   grep -q "8 frames: latency" "$tmp/replay.txt"
   grep -q "share/panonav/models/demo-lite-int8.safetensors" "$tmp/replay.txt"
   echo "package check: the installed panonav replays its installed sample frames from $tmp"
+  # The controller's side: the C example against the installed panonav::firmware_if, fed the
+  # replay's CAN log; the daemon's STOP scan ends it at 0 m/s.
+  cmake -S examples/motor_guard -B "$tmp/guard" -G Ninja -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
+  cmake --build "$tmp/guard" >/dev/null
+  "$tmp/guard/motor_guard_replay" 1.0 <"$tmp/replay/can.log" >"$tmp/guard.txt"
+  grep -q "^scan 8 at" "$tmp/guard.txt"
+  grep -q "^final command: 0.00 m/s after 9 scans" "$tmp/guard.txt"
+  echo "package check: examples/motor_guard built against panonav::firmware_if: $(tail -1 "$tmp/guard.txt")"
 fi
