@@ -1,12 +1,18 @@
 # SPDX-License-Identifier: Apache-2.0
 # The daemon (pipeline, configuration, backends) as a library the tests link, and the panonav
 # program (subcommands), installed as bin/panonav.
-find_package(yaml-cpp QUIET)
-if(yaml-cpp_FOUND)
+# The daemon's configuration is YAML: a build without yaml-cpp gives a `run` that can only say
+# so, which must be asked for (OFF), never what a missing package silently makes.
+option(PANONAV_WITH_YAML "the daemon's YAML configuration (yaml-cpp)" ON)
+if(PANONAV_WITH_YAML)
+  find_package(yaml-cpp QUIET)
+  if(NOT yaml-cpp_FOUND)
+    message(FATAL_ERROR "PANONAV_WITH_YAML=ON but yaml-cpp was not found (apt-get install "
+                        "libyaml-cpp-dev; libyaml-cpp-dev:arm64 for the aarch64 cross build), or "
+                        "configure with -DPANONAV_WITH_YAML=OFF")
+  endif()
   set(panonav_daemon_config daemon_config.cpp)
 else()
-  message(STATUS "yaml-cpp not found: 'panonav run' cannot read its configuration "
-                 "(install libyaml-cpp-dev)")
   set(panonav_daemon_config daemon_config_disabled.cpp)
 endif()
 if(PANONAV_WITH_SYSTEMD)
@@ -23,7 +29,7 @@ target_sources(panonav_daemon PRIVATE daemon_signals.cpp log_queue.cpp daemon_co
 target_include_directories(panonav_daemon PUBLIC ${PROJECT_SOURCE_DIR}/src
                            ${PROJECT_SOURCE_DIR}/platform ${PROJECT_SOURCE_DIR}/firmware_if)
 target_link_libraries(panonav_daemon PRIVATE panonav_warnings PUBLIC panonav)
-if(yaml-cpp_FOUND)
+if(PANONAV_WITH_YAML)
   target_link_libraries(panonav_daemon PRIVATE yaml-cpp)
 endif()
 if(PANONAV_WITH_SYSTEMD)
@@ -42,7 +48,7 @@ add_executable(panonav_cli main.cpp cli_args.cpp cli_help.cpp command_specs.cpp 
 # What `panonav --version` reports, on its one source file only (a new version recompiles
 # that file alone). No path and no git state: two builds of one tree print the same.
 set(panonav_feature_yaml 0)
-if(yaml-cpp_FOUND)
+if(PANONAV_WITH_YAML)
   set(panonav_feature_yaml 1)
 endif()
 set(panonav_feature_libcamera 0)
