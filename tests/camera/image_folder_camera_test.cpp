@@ -19,14 +19,26 @@ namespace {
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
-fs::path temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path d = fs::temp_directory_path() /
-               ("panonav_folder_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+// A fresh folder per test (ctest runs them in parallel), removed when the test passed; a
+// failed test's folder stays for a look.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path = fs::temp_directory_path() /
+           ("panonav_folder_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    if (!::testing::Test::HasFailure()) {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
 
 // A w x h image whose pixel (x, y) is (tag, x, y).
 void write_frame(const fs::path& p, int w, int h, std::uint8_t tag) {
@@ -55,7 +67,8 @@ ImageFolderOptions fastest(const fs::path& dir) {
 }
 
 TEST(ImageFolderCamera, ReplaysFramesInNameOrderWithTheirPixelsAndTimestamps) {
-  const fs::path d = temp_dir();
+  const TempDir dir;
+  const fs::path& d = dir.path;
   write_frame(d / "frame_0002.png", 8, 4, 2);
   write_frame(d / "frame_0000.png", 8, 4, 0);
   write_frame(d / "frame_0001.PNG", 8, 4, 1);
@@ -94,7 +107,8 @@ TEST(ImageFolderCamera, ReplaysFramesInNameOrderWithTheirPixelsAndTimestamps) {
 }
 
 TEST(ImageFolderCamera, InAScenegenFolderOnlyTheRgbImagesAreFrames) {
-  const fs::path d = temp_dir();
+  const TempDir dir;
+  const fs::path& d = dir.path;
   for (int i = 0; i < 2; ++i) {
     const std::string base = "00000" + std::to_string(i);
     write_frame(d / (base + "_rgb.png"), 4, 2, static_cast<std::uint8_t>(10 + i));
@@ -115,7 +129,8 @@ TEST(ImageFolderCamera, InAScenegenFolderOnlyTheRgbImagesAreFrames) {
 }
 
 TEST(ImageFolderCamera, WithoutTimestampsFramesAreOneFrameRateApartAndLoop) {
-  const fs::path d = temp_dir();
+  const TempDir dir;
+  const fs::path& d = dir.path;
   write_frame(d / "a.png", 4, 2, 10);
   write_frame(d / "b.png", 4, 2, 20);
   ImageFolderOptions o = fastest(d);
@@ -135,7 +150,8 @@ TEST(ImageFolderCamera, WithoutTimestampsFramesAreOneFrameRateApartAndLoop) {
 }
 
 TEST(ImageFolderCamera, AFrameOfAnotherSizeIsSkippedNamingBoth) {
-  const fs::path d = temp_dir();
+  const TempDir dir;
+  const fs::path& d = dir.path;
   write_frame(d / "0.png", 8, 4, 0);
   write_frame(d / "1.png", 6, 4, 1);
   write_frame(d / "2.png", 8, 4, 2);
@@ -159,7 +175,8 @@ TEST(ImageFolderCamera, AFrameOfAnotherSizeIsSkippedNamingBoth) {
 }
 
 TEST(ImageFolderCamera, UnreadableFramesAreSkippedWhereverTheyAre) {
-  const fs::path d = temp_dir();
+  const TempDir dir;
+  const fs::path& d = dir.path;
   write_text(d / "0.png", "truncated");  // before the first good frame, too
   write_frame(d / "1.png", 8, 4, 1);
   write_text(d / "2.jpg", "not a JPEG");
@@ -192,7 +209,8 @@ TEST(ImageFolderCamera, UnreadableFramesAreSkippedWhereverTheyAre) {
 }
 
 TEST(ImageFolderCamera, AFolderWithNoReadableFrameIsRefusedAtOpen) {
-  const fs::path d = temp_dir();
+  const TempDir dir;
+  const fs::path& d = dir.path;
   write_text(d / "0.png", "x");
   write_text(d / "1.jpg", "y");
   auto cam = ImageFolderCamera::open(fastest(d));
@@ -204,7 +222,8 @@ TEST(ImageFolderCamera, AFolderWithNoReadableFrameIsRefusedAtOpen) {
 }
 
 TEST(ImageFolderCamera, OpenChecksTheFolderAndTheTimestamps) {
-  const fs::path d = temp_dir();
+  const TempDir dir;
+  const fs::path& d = dir.path;
   auto r = ImageFolderCamera::open(fastest(d));
   EXPECT_EQ(r.status().code(), StatusCode::kNotFound);
   EXPECT_EQ(r.status().message(), d.string() + ": no .png, .jpg or .jpeg files");
