@@ -9,7 +9,7 @@ panonav_add_test(kernels_test
   s8_conv2d_test.cpp
   s8_qsim_fixture_test.cpp
   s8_requant_test.cpp
-  s8_pointwise_test.cpp
+  s8_pointwise_test.cpp s8_pointwise_variants_test.cpp
   f32_resize_sum_test.cpp
   LINK panonav_kernels panonav_base)
 
