@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_harness.hpp"
 #include "app/command_specs.hpp"
 #include "codecs/image_file.hpp"
 #include "common/npy.hpp"
@@ -30,20 +31,14 @@
 namespace panonav {
 namespace {
 
-const std::string kBin = PANONAV_CLI_PATH;
-const std::string kModel = std::string(PANONAV_FIXTURE_DIR) + "/parity/tiny18/model.safetensors";
-const std::string kImage = std::string(PANONAV_SOURCE_DIR) + "/data/room1.png";
-
-using Outcome = testing::CommandOutcome;
-
-Outcome run(const std::string& args) {
-  return testing::run_command(kBin + " " + args);
-}
+using cli_test::kBin;
+using cli_test::kImage;
+using cli_test::kModel;
+using cli_test::Outcome;
+using cli_test::run;
 
 std::string temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("panonav_cli_test_" + name);
-  std::filesystem::remove_all(dir);
-  return dir.string();
+  return cli_test::temp_dir("panonav_cli_test_", name);
 }
 
 TEST(Cli, InferWritesConsistentOutputs) {
