@@ -3,6 +3,7 @@
 if(TARGET panonav_scenegen_lib)
   panonav_add_test(scenegen_test ray_caster_test.cpp sector_truth_test.cpp scene_files_test.cpp
                    scene_generator_test.cpp cli_args_test.cpp free_space_agreement_test.cpp
+                   mesh_sector_truth_test.cpp mesh_builder_test.cpp
                    LINK panonav_scenegen_lib)
 
   panonav_add_test(scenegen_cli_test scenegen_cli_test.cpp LINK panonav_base)
@@ -10,3 +11,9 @@ if(TARGET panonav_scenegen_lib)
                              PANONAV_SCENEGEN_PATH="$<TARGET_FILE:panonav_scenegen>")
   add_dependencies(scenegen_cli_test panonav_scenegen)
 endif()
+
+foreach(part assets render)
+  if(PANONAV_WITH_PHOTOREAL AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -3,7 +3,8 @@
 # tests/scenegen links it; only built with PANONAV_WITH_IMAGE_IO (it writes PNG).
 find_package(PNG REQUIRED)
 add_library(panonav_scenegen_lib STATIC scene.cpp scene_generator.cpp ray_caster.cpp
-            sector_truth.cpp depth_png.cpp scene_json.cpp scene_writer.cpp cli_args.cpp)
+            sector_truth.cpp depth_png.cpp scene_json.cpp scene_writer.cpp cli_args.cpp
+            mesh_builder.cpp mesh_sector_truth.cpp scene_mesh.cpp)
 target_include_directories(panonav_scenegen_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
          ${PROJECT_SOURCE_DIR}/platform)
@@ -13,3 +14,17 @@ add_executable(panonav_scenegen main.cpp)
 set_target_properties(panonav_scenegen PROPERTIES OUTPUT_NAME panonav-scenegen)
 target_link_libraries(panonav_scenegen PRIVATE panonav_scenegen_lib panonav PNG::PNG
                       panonav_warnings)
+
+# The photoreal path (docs/SCENEGEN.md): furniture from the Sweet Home 3D catalogues (assets/)
+# drawn by Embree (render/). Off in cross builds, where no tool runs.
+include(CMakeDependentOption)
+cmake_dependent_option(PANONAV_WITH_PHOTOREAL
+  "Build scenegen's photoreal scenes (needs libembree-dev and libzip-dev)" ON
+  "NOT CMAKE_CROSSCOMPILING" OFF)
+if(PANONAV_WITH_PHOTOREAL)
+  foreach(part assets render)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+      add_subdirectory(${part})
+    endif()
+  endforeach()
+endif()

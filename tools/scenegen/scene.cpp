@@ -5,6 +5,13 @@
 
 namespace panonav::scenegen {
 
+const char* label_name(Label label) {
+  static constexpr const char* kNames[] = {"unknown", "beam",    "board",  "bookcase", "ceiling",
+                                           "chair",   "clutter", "column", "door",     "floor",
+                                           "sofa",    "table",   "wall",   "window"};
+  return label <= kWindow ? kNames[label] : "unknown";
+}
+
 Scene empty_room(double width, double depth, double ceiling_height, const Camera& camera) {
   Scene s;
   s.outline = {{0.0, 0.0}, {width, 0.0}, {width, depth}, {0.0, depth}};

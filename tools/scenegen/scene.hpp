@@ -29,6 +29,9 @@ enum Label : std::uint8_t {
   kWindow = 13,
 };
 
+// "floor", "chair", ... (docs/FREDSNET.md names).
+const char* label_name(Label label);
+
 enum class Texture : std::uint8_t { kPlain, kNoise, kStripes, kChecker, kTiles };
 
 struct Material {
