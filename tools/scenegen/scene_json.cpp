@@ -1,46 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "scene_json.hpp"
 
-#include <cinttypes>
-#include <cstdio>
-#include <string_view>
+#include "json_text.hpp"
 
 namespace panonav::scenegen {
-namespace {
 
-// Appends piece by piece: GCC 12 reports a false -Wrestrict on chained std::string operator+.
-class JsonText {
- public:
-  JsonText& operator<<(std::string_view s) {
-    text_.append(s);
-    return *this;
+void append_sectors_json(JsonText& j, const SectorTruthOptions& o,
+                         const std::vector<SectorTruth>& sectors) {
+  j << "  \"sectors\": {\"count\": " << u(o.sectors)
+    << ", \"min_obstacle_height\": " << o.min_obstacle_height_m
+    << ", \"robot_height\": " << o.robot_height_m << ", \"max_range\": " << o.max_range_m
+    << ",\n    \"range_m\": [";
+  for (std::size_t i = 0; i < sectors.size(); ++i) j << (i ? ", " : "") << sectors[i].range_m;
+  j << "],\n    \"state\": [";
+  for (std::size_t i = 0; i < sectors.size(); ++i) {
+    j << (i ? ", " : "") << (sectors[i].obstacle ? "\"obstacle\"" : "\"free\"");
   }
-  JsonText& operator<<(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6f", v);
-    text_.append(buf);
-    return *this;
-  }
-  JsonText& operator<<(std::uint64_t v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%" PRIu64, v);
-    text_.append(buf);
-    return *this;
-  }
-  std::string take() { return std::move(text_); }
-
- private:
-  std::string text_;
-};
-
-std::uint64_t u(std::size_t v) {
-  return static_cast<std::uint64_t>(v);
+  j << "]}\n";
 }
-std::uint64_t u(int v) {
-  return static_cast<std::uint64_t>(v);
-}
-
-}  // namespace
 
 std::string scene_json(const Scene& s, int width, int height, const SectorTruthOptions& o,
                        const std::vector<SectorTruth>& sectors) {
@@ -59,16 +36,8 @@ std::string scene_json(const Scene& s, int width, int height, const SectorTruthO
   }
   j << "], \"boxes\": " << u(s.boxes.size()) << ", \"cylinders\": " << u(s.cylinders.size())
     << ", \"wall_patches\": " << u(s.patches.size()) << "},\n";
-  j << "  \"sectors\": {\"count\": " << u(o.sectors)
-    << ", \"min_obstacle_height\": " << o.min_obstacle_height_m
-    << ", \"robot_height\": " << o.robot_height_m << ", \"max_range\": " << o.max_range_m
-    << ",\n    \"range_m\": [";
-  for (std::size_t i = 0; i < sectors.size(); ++i) j << (i ? ", " : "") << sectors[i].range_m;
-  j << "],\n    \"state\": [";
-  for (std::size_t i = 0; i < sectors.size(); ++i) {
-    j << (i ? ", " : "") << (sectors[i].obstacle ? "\"obstacle\"" : "\"free\"");
-  }
-  j << "]}\n}\n";
+  append_sectors_json(j, o, sectors);
+  j << "}\n";
   return j.take();
 }
 
