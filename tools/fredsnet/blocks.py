@@ -125,14 +125,21 @@ class Spectra(nn.Module):
 
     def forward(self, x):
         a = self.AF1(self.inConv[1](self.inConv[0](x)))
-        spec = torch.fft.rfft2(a)
-        half = spec.shape[-1]
-        # Real and imaginary parts side by side on the width axis: the same 1x1 weights
-        # then act on both.
-        g = torch.cat([spec.real, spec.imag], dim=-1)
-        g = self.AF2(self.midConv[1](self.midConv[0](g)))
-        spec = torch.complex(g[..., :half], g[..., half:])
-        return self.outConv(torch.fft.irfft2(spec) + a)
+        # The spectral branch runs in float32 even under mixed precision (train.py --amp): the
+        # low frequencies sum a whole feature map and would overflow float16, torch.complex
+        # has no bfloat16 kernel, and cuFFT takes float16 only at power-of-two sizes. Without
+        # autocast, a.float() is `a` itself and the results are unchanged.
+        with torch.autocast(device_type=a.device.type, enabled=False):
+            a = a.float()
+            spec = torch.fft.rfft2(a)
+            half = spec.shape[-1]
+            # Real and imaginary parts side by side on the width axis: the same 1x1 weights
+            # then act on both.
+            g = torch.cat([spec.real, spec.imag], dim=-1)
+            g = self.AF2(self.midConv[1](self.midConv[0](g)))
+            spec = torch.complex(g[..., :half], g[..., half:])
+            y = torch.fft.irfft2(spec) + a
+        return self.outConv(y)
 
     def used_names(self, prefix: str) -> List[str]:
         return ([prefix + "inConv.0.weight", prefix + "inConv.0.bias"]

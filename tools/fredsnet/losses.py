@@ -9,11 +9,16 @@ L = a1 L_seg + a2 L_dep + a3 L_mar + a4 L_obj with a = [9, 14, 0.01, 5]:
 - L_obj: mean over classes of the L1 distance between per-class depth maps (the depth kept
   where that class is labelled, zero elsewhere), ground truth labels for the target and the
   predicted labels for the prediction, so a wrong boundary costs depth too.
-Pixels without valid ground-truth depth take no part in the depth terms.
+Pixels without valid ground-truth depth take no part in the depth terms. With unknown_class
+set (train.py sets 0), pixels labelled unknown (unlabelled parts of real datasets, all of a
+depth-only dataset such as 3D60) take no part in L_obj either, instead of asking for their
+depth in the unknown class's map; scenegen data has no unknown pixels, so it changes nothing
+there. When no pixel of the batch has a class of positive weight, L_seg is 0 rather than the
+0/0 (NaN) of a weighted mean.
 """
 
 import math
-from typing import Dict, Sequence
+from typing import Dict, Optional, Sequence
 
 import numpy as np
 import torch
@@ -69,9 +74,11 @@ def _neighbourhood_valid(valid: torch.Tensor) -> torch.Tensor:
 
 
 class JointLoss:
-    def __init__(self, weights: torch.Tensor, alpha: Sequence[float] = PAPER_ALPHA):
+    def __init__(self, weights: torch.Tensor, alpha: Sequence[float] = PAPER_ALPHA,
+                 unknown_class: Optional[int] = None):
         self.weights = weights
         self.alpha = tuple(float(a) for a in alpha)
+        self.unknown_class = unknown_class
 
     def __call__(self, depth: torch.Tensor, logits: torch.Tensor, gt_depth: torch.Tensor,
                  gt_labels: torch.Tensor) -> Dict[str, torch.Tensor]:
@@ -80,7 +87,11 @@ class JointLoss:
         valid = torch.isfinite(gt_depth) & (gt_depth > 0)
         gt = torch.where(valid, gt_depth, torch.zeros_like(gt_depth))
 
-        seg = F.cross_entropy(logits, gt_labels, weight=self.weights.to(logits))
+        w = self.weights.to(logits)
+        if bool((w[gt_labels] > 0).any()):
+            seg = F.cross_entropy(logits, gt_labels, weight=w)
+        else:
+            seg = logits.sum() * 0.0
 
         dep = adaptive_berhu(depth - gt, valid)
         gx, gy = sobel(depth)
@@ -100,11 +111,15 @@ class JointLoss:
         num_classes = logits.shape[1]
         pred_labels = logits.detach().argmax(dim=1, keepdim=True)
         gt_l = gt_labels.unsqueeze(1)
-        vf = valid.to(depth.dtype)
+        if self.unknown_class is None:
+            known = torch.ones_like(gt_l, dtype=torch.bool)
+        else:
+            known = gt_l != self.unknown_class
+        vf = (valid & known).to(depth.dtype)
         obj = depth.sum() * 0.0
         for c in range(num_classes):
             pred_c = depth * (pred_labels == c).to(depth.dtype) * vf
-            gt_c = gt * (gt_l == c).to(depth.dtype)
+            gt_c = gt * ((gt_l == c) & known).to(depth.dtype)
             obj = obj + (pred_c - gt_c).abs().mean()
         obj = obj / num_classes
 
