@@ -10,10 +10,6 @@ target_include_directories(panonav_scenegen_lib
          ${PROJECT_SOURCE_DIR}/platform)
 target_link_libraries(panonav_scenegen_lib PRIVATE panonav_warnings PUBLIC panonav PNG::PNG)
 
-add_executable(panonav_scenegen main.cpp)
-set_target_properties(panonav_scenegen PROPERTIES OUTPUT_NAME panonav-scenegen)
-target_link_libraries(panonav_scenegen PRIVATE panonav_scenegen_lib panonav PNG::PNG
-                      panonav_warnings)
 
 # The photoreal path (docs/SCENEGEN.md): furniture from the Sweet Home 3D catalogues (assets/)
 # drawn by Embree (render/). Off in cross builds, where no tool runs.
@@ -21,10 +17,20 @@ include(CMakeDependentOption)
 cmake_dependent_option(PANONAV_WITH_PHOTOREAL
   "Build scenegen's photoreal scenes (needs libembree-dev and libzip-dev)" ON
   "NOT CMAKE_CROSSCOMPILING" OFF)
+add_executable(panonav_scenegen main.cpp)
+set_target_properties(panonav_scenegen PROPERTIES OUTPUT_NAME panonav-scenegen)
+target_link_libraries(panonav_scenegen PRIVATE panonav_scenegen_lib panonav PNG::PNG
+                      panonav_warnings)
 if(PANONAV_WITH_PHOTOREAL)
-  foreach(part assets render)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-      add_subdirectory(${part})
-    endif()
-  endforeach()
+  add_subdirectory(assets)
+  add_subdirectory(render)
+  add_library(panonav_scenegen_photoreal STATIC scene_assembler.cpp room_plan.cpp room_shell.cpp
+              furniture_roles.cpp furniture_placer.cpp robot_body.cpp furnished_scene.cpp
+              photoreal_writer.cpp)
+  target_link_libraries(panonav_scenegen_photoreal PRIVATE panonav_warnings
+                        PUBLIC panonav_scenegen_lib panonav_scenegen_assets panonav_scenegen_render)
+  target_sources(panonav_scenegen PRIVATE photoreal_main.cpp)
+  target_link_libraries(panonav_scenegen PRIVATE panonav_scenegen_photoreal)
+else()
+  target_sources(panonav_scenegen PRIVATE photoreal_main_disabled.cpp)
 endif()

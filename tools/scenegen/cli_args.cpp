@@ -37,8 +37,12 @@ Result<CliArgs> parse_cli_args(const std::vector<std::string>& args) {
       a.bench = true;
       continue;
     }
+    if (flag == "--photoreal") {
+      a.photoreal = true;
+      continue;
+    }
     if (flag != "--seed" && flag != "--count" && flag != "--width" && flag != "--height" &&
-        flag != "--out") {
+        flag != "--out" && flag != "--threads") {
       return invalid_argument("unknown argument '" + flag + "'");
     }
     if (i + 1 >= args.size()) return invalid_argument(flag + " needs a value");
@@ -51,6 +55,8 @@ Result<CliArgs> parse_cli_args(const std::vector<std::string>& args) {
       PANONAV_RETURN_IF_ERROR(parse_number(flag, value, 8, 16384, a.width));
     } else if (flag == "--height") {
       PANONAV_RETURN_IF_ERROR(parse_number(flag, value, 4, 8192, a.height));
+    } else if (flag == "--threads") {
+      PANONAV_RETURN_IF_ERROR(parse_number(flag, value, 1, 256, a.threads));
     } else {
       if (value.empty()) return invalid_argument("--out needs a folder");
       a.out = value;

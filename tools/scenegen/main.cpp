@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli_args.hpp"
+#include "photoreal_main.hpp"
 #include "ray_caster.hpp"
 #include "scene_generator.hpp"
 #include "scene_writer.hpp"
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     return 0;
   }
-  if (a.bench) return bench(a);
+  if (a.bench) return a.photoreal ? photoreal_bench(a) : bench(a);
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   if (ec || !std::filesystem::is_directory(a.out)) {
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
                  ec ? ec.message().c_str() : "not a folder");
     return 1;
   }
+  if (a.photoreal) return photoreal_write(a);
   const SectorTruthOptions options;
   for (int i = 0; i < a.count; ++i) {
     const panonav::Status st =
