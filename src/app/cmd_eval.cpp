@@ -124,7 +124,8 @@ class Evaluator {
     PANONAV_ASSIGN_OR_RETURN(
         eval::Metrics metrics,
         eval::Metrics::create(cfg_.num_classes, floor,
-                              scenes.size() * static_cast<std::size_t>(sectors)));
+                              scenes.size() * static_cast<std::size_t>(sectors),
+                              static_cast<std::size_t>(w) * static_cast<std::size_t>(h)));
     images_ = eval::SceneImages::create(w, h);
     input_.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 0.0f);
     Run r;
@@ -238,6 +239,12 @@ void print_json(const Run& r, const std::string& model_path, const std::string& 
   std::printf("\"delta1\": %s, \"delta2\": %s, \"delta3\": %s, ",
               json_number(m.depth.delta[0]).c_str(), json_number(m.depth.delta[1]).c_str(),
               json_number(m.depth.delta[2]).c_str());
+  const eval::DepthMetrics& ms = m.depth_median_scaled;
+  std::printf(
+      "\"mre_median_scaled\": %s, \"delta1_median_scaled\": %s, "
+      "\"delta2_median_scaled\": %s, \"delta3_median_scaled\": %s, ",
+      json_number(ms.mre).c_str(), json_number(ms.delta[0]).c_str(),
+      json_number(ms.delta[1]).c_str(), json_number(ms.delta[2]).c_str());
   std::printf("\"miou\": %s, \"macc\": %s, \"floor_iou\": %s, \"classes_present\": %d, ",
               json_number(m.semantic.miou).c_str(), json_number(m.semantic.macc).c_str(),
               json_number(m.semantic.floor_iou).c_str(), m.semantic.classes_present);
@@ -286,6 +293,9 @@ void print_table(const Run& r, const std::string& model_path, const std::string&
               static_cast<unsigned long long>(m.depth.pixels));
   std::printf("           delta1 %.4f  delta2 %.4f  delta3 %.4f\n", m.depth.delta[0],
               m.depth.delta[1], m.depth.delta[2]);
+  std::printf("  median-scaled per frame: MRE %.4f  delta1 %.4f  delta2 %.4f  delta3 %.4f\n",
+              m.depth_median_scaled.mre, m.depth_median_scaled.delta[0],
+              m.depth_median_scaled.delta[1], m.depth_median_scaled.delta[2]);
   std::printf("semantic   mIoU %.4f  mAcc %.4f  floor IoU %.4f  (%d classes present)\n",
               m.semantic.miou, m.semantic.macc, m.semantic.floor_iou, m.semantic.classes_present);
   std::printf("sectors    error median %.3f m  mean %.3f m  (%llu sectors)\n", m.sectors.median_m,

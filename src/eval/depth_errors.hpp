@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "panonav/status.hpp"
 #include "vision/image.hpp"
@@ -25,9 +26,9 @@ struct DepthMetrics {
 
 class DepthErrors {
  public:
-  // Both maps the same size; gt in metres, NaN/inf/<= 0 meaning no ground truth. Allocates
-  // nothing.
-  Status add(vision::DepthView pred, vision::DepthView gt);
+  // Both maps the same size; gt in metres, NaN/inf/<= 0 meaning no ground truth. The prediction
+  // is multiplied by `scale` before it is clamped. Allocates nothing.
+  Status add(vision::DepthView pred, vision::DepthView gt, double scale = 1.0);
   DepthMetrics result() const;
 
  private:
@@ -35,5 +36,12 @@ class DepthErrors {
   double sum_rel_ = 0, sum_abs_ = 0, sum_sq_ = 0, sum_sq_log_ = 0;
   std::array<std::uint64_t, 3> within_{};
 };
+
+// The per-frame median scaling of monocular depth evaluation (docs/EVAL.md): the median of the
+// ground truth over its valid pixels divided by the median of the clamped prediction over the
+// same pixels (an even count's median is the mean of the middle two); NaN without valid
+// pixels. `scratch` must hold 2 x the frame's pixels (its contents are overwritten); the maps
+// must be the same size. Allocates nothing.
+double median_scale(vision::DepthView pred, vision::DepthView gt, std::vector<double>& scratch);
 
 }  // namespace panonav::eval

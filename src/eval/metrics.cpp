@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "eval/metrics.hpp"
 
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -13,7 +14,8 @@ std::string size_text(int w, int h) {
 
 }  // namespace
 
-Result<Metrics> Metrics::create(int num_classes, int floor_class, std::size_t sector_capacity) {
+Result<Metrics> Metrics::create(int num_classes, int floor_class, std::size_t sector_capacity,
+                                std::size_t frame_pixels) {
   PANONAV_ASSIGN_OR_RETURN(ConfusionMatrix confusion, ConfusionMatrix::create(num_classes));
   if (floor_class < 1 || floor_class >= num_classes) {
     return invalid_argument("floor class " + std::to_string(floor_class) + " is not in 1.." +
@@ -24,6 +26,7 @@ Result<Metrics> Metrics::create(int num_classes, int floor_class, std::size_t se
   m.floor_class_ = floor_class;
   m.confusion_ = std::move(confusion);
   m.sectors_ = std::move(sectors);
+  m.scratch_.assign(2 * frame_pixels, 0.0);
   return m;
 }
 
@@ -38,7 +41,14 @@ Status Metrics::add_frame(vision::DepthView pred_depth, vision::DepthView gt_dep
         " vs " + size_text(w, h) + ", labels " + size_text(pred_labels.width, pred_labels.height) +
         " vs " + size_text(gt_labels.width, gt_labels.height));
   }
+  if (static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 2 > scratch_.size()) {
+    return invalid_argument("frame of " + size_text(w, h) + " pixels is larger than the " +
+                            std::to_string(scratch_.size() / 2) + " Metrics was created for");
+  }
   PANONAV_RETURN_IF_ERROR(depth_.add(pred_depth, gt_depth));
+  const double scale = median_scale(pred_depth, gt_depth, scratch_);
+  // Without valid pixels there is nothing to count either way.
+  if (std::isfinite(scale)) PANONAV_RETURN_IF_ERROR(depth_scaled_.add(pred_depth, gt_depth, scale));
   PANONAV_RETURN_IF_ERROR(confusion_.add(pred_labels, gt_labels));
   ++frames_;
   return Status::ok();
@@ -52,6 +62,7 @@ MetricsResult Metrics::result() {
   MetricsResult r;
   r.frames = frames_;
   r.depth = depth_.result();
+  r.depth_median_scaled = depth_scaled_.result();
   r.semantic = confusion_.result(floor_class_);
   r.sectors = sectors_.result();
   return r;

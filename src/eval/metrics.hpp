@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "eval/confusion_matrix.hpp"
 #include "eval/depth_errors.hpp"
@@ -19,6 +20,9 @@ namespace panonav::eval {
 struct MetricsResult {
   std::uint64_t frames = 0;
   DepthMetrics depth;
+  // The same after each frame's prediction is scaled to the ground truth's median (the
+  // monocular-depth convention: scale-free accuracy, what real datasets report).
+  DepthMetrics depth_median_scaled;
   SemanticMetrics semantic;
   SectorMetrics sectors;
 };
@@ -26,8 +30,10 @@ struct MetricsResult {
 class Metrics {
  public:
   // num_classes counts class 0; floor_class (1..C-1) is reported as floor_iou; room for
-  // `sector_capacity` sector errors (frames x sectors). The only place that allocates.
-  static Result<Metrics> create(int num_classes, int floor_class, std::size_t sector_capacity);
+  // `sector_capacity` sector errors (frames x sectors) and frames of up to `frame_pixels` pixels
+  // for the median scaling. The only place that allocates.
+  static Result<Metrics> create(int num_classes, int floor_class, std::size_t sector_capacity,
+                                std::size_t frame_pixels);
 
   // One frame's maps, all the same size (checked before anything is counted). Counts a frame.
   // Allocates nothing.
@@ -44,6 +50,8 @@ class Metrics {
   int floor_class_ = 0;
   std::uint64_t frames_ = 0;
   DepthErrors depth_;
+  DepthErrors depth_scaled_;
+  std::vector<double> scratch_;  // 2 x frame_pixels, for median_scale
   ConfusionMatrix confusion_;
   SectorErrors sectors_;
 };

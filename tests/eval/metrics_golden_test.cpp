@@ -63,7 +63,7 @@ TEST(MetricsGolden, MatchesThePythonMetrics) {
   const int frames = static_cast<int>(*doc->find("frames")->as_int64());
   const json::Value& g = *doc->find("metrics");
 
-  auto metrics = Metrics::create(classes, floor, 1000);
+  auto metrics = Metrics::create(classes, floor, 1000, 1 << 20);
   ASSERT_TRUE(metrics.is_ok()) << metrics.status().to_string();
   for (int f = 0; f < frames; ++f) {
     const auto pd = load<float>(f, "pred_depth");
@@ -96,6 +96,9 @@ TEST(MetricsGolden, MatchesThePythonMetrics) {
   expect_close(*g.find("delta1"), r.depth.delta[0], "delta1");
   expect_close(*g.find("delta2"), r.depth.delta[1], "delta2");
   expect_close(*g.find("delta3"), r.depth.delta[2], "delta3");
+  expect_close(*g.find("mre_median_scaled"), r.depth_median_scaled.mre, "mre_median_scaled");
+  expect_close(*g.find("delta1_median_scaled"), r.depth_median_scaled.delta[0],
+               "delta1_median_scaled");
   expect_close(*g.find("miou"), r.semantic.miou, "miou");
   expect_close(*g.find("macc"), r.semantic.macc, "macc");
   expect_close(*g.find("floor_iou"), r.semantic.floor_iou, "floor_iou");

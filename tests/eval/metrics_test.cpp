@@ -52,7 +52,7 @@ Frame label_row(std::vector<std::uint8_t> pred, std::vector<std::uint8_t> gt) {
 }
 
 Metrics make(std::size_t sector_capacity = 64) {
-  auto m = Metrics::create(kClasses, kFloor, sector_capacity);
+  auto m = Metrics::create(kClasses, kFloor, sector_capacity, 4096);
   EXPECT_TRUE(m.is_ok()) << m.status().to_string();
   return std::move(m).value();
 }
@@ -243,10 +243,10 @@ TEST(Metrics, RefusesMismatchesAndCountsNothingThen) {
   EXPECT_EQ(m.add_sectors(three, three, 10.0).code(), StatusCode::kResourceExhausted);
   EXPECT_EQ(m.result().sectors.count, 0u);
   EXPECT_EQ(m.add_sectors(three, three, 0.0).code(), StatusCode::kInvalidArgument);
-  EXPECT_FALSE(Metrics::create(1, 0, 0).is_ok());
-  EXPECT_FALSE(Metrics::create(kClasses, 0, 0).is_ok());
-  EXPECT_FALSE(Metrics::create(kClasses, kClasses, 0).is_ok());
-  EXPECT_FALSE(Metrics::create(257, 9, 0).is_ok());
+  EXPECT_FALSE(Metrics::create(1, 0, 0, 0).is_ok());
+  EXPECT_FALSE(Metrics::create(kClasses, 0, 0, 0).is_ok());
+  EXPECT_FALSE(Metrics::create(kClasses, kClasses, 0, 0).is_ok());
+  EXPECT_FALSE(Metrics::create(257, 9, 0, 0).is_ok());
 }
 
 TEST(Metrics, AddingFramesAndResultAllocateNothing) {
@@ -263,6 +263,41 @@ TEST(Metrics, AddingFramesAndResultAllocateNothing) {
   EXPECT_EQ(testing::allocation_count(), before);
   EXPECT_EQ(r.frames, 2u);
   EXPECT_EQ(r.sectors.count, 6u);
+}
+
+// Monocular depth is judged after scaling each frame to the truth's median: a prediction twice
+// the truth everywhere is all wrong unscaled and exact scaled; the scale is per frame.
+TEST(Metrics, MedianScalingTakesEachFramesOwnScale) {
+  Metrics m = make();
+  const Frame twice = depth_row({2.0f, 4.0f, 6.0f, 8.0f}, {1.0f, 2.0f, 3.0f, 4.0f});
+  const Frame half = depth_row({0.5f, 1.0f, 1.5f, 2.0f}, {1.0f, 2.0f, 3.0f, 4.0f});
+  ASSERT_TRUE(add(m, twice).is_ok());
+  ASSERT_TRUE(add(m, half).is_ok());
+  const MetricsResult r = m.result();
+  EXPECT_EQ(r.depth.delta[0], 0.0);
+  EXPECT_EQ(r.depth_median_scaled.pixels, 8u);
+  EXPECT_EQ(r.depth_median_scaled.delta[0], 1.0);
+  EXPECT_NEAR(r.depth_median_scaled.mre, 0.0, 1e-12);
+}
+
+TEST(Metrics, TheMedianScaleOfAnEvenCountIsTheMeanOfTheMiddleTwo) {
+  // Truth 1, 2, 3, 10 (median 2.5); prediction 1, 1, 1, 1 (median 1); one invalid pixel.
+  const std::vector<float> gt = {1.0f, 2.0f, kNan, 3.0f, 10.0f};
+  const std::vector<float> pred = {1.0f, 1.0f, 50.0f, 1.0f, 1.0f};
+  std::vector<double> scratch(10);
+  const double s = median_scale({pred.data(), 5, 1, 5}, {gt.data(), 5, 1, 5}, scratch);
+  EXPECT_DOUBLE_EQ(s, 2.5);
+  std::vector<double> small(4);  // under 2 x pixels: refused, not overrun
+  EXPECT_TRUE(std::isnan(median_scale({pred.data(), 5, 1, 5}, {gt.data(), 5, 1, 5}, small)));
+}
+
+TEST(Metrics, AFrameLargerThanTheMetricsWereMadeForIsRefused) {
+  auto m = Metrics::create(kClasses, kFloor, 8, 2);
+  ASSERT_TRUE(m.is_ok());
+  const Frame f = label_row({9, 9, 9}, {9, 9, 9});
+  const Status st = add(*m, f);
+  EXPECT_FALSE(st.is_ok());
+  EXPECT_NE(st.message().find("larger"), std::string::npos) << st.message();
 }
 
 }  // namespace

@@ -63,6 +63,10 @@ class Metrics:
         self.sum_sq = 0.0
         self.sum_sq_log = 0.0
         self.delta_count = [0, 0, 0]
+        # The same sums after each frame's prediction is scaled to the ground truth's median.
+        self.scaled_pixels = 0
+        self.scaled_sum_rel = 0.0
+        self.scaled_delta_count = [0, 0, 0]
         # confusion[g, p]: pixels of ground-truth class g predicted as p (p < num_classes);
         # gt_total[g] also counts predictions outside 0..num_classes-1 (misses of g).
         self.confusion = np.zeros((num_classes, num_classes), dtype=np.int64)
@@ -114,6 +118,18 @@ class Metrics:
         ratio = np.maximum(p / g, g / p)
         for k in range(3):
             self.delta_count[k] += int(np.count_nonzero(ratio < DELTA_BASE ** (k + 1)))
+        if g.size == 0:
+            return
+        # Median scaling: median(truth) / median(clamped prediction) over the valid pixels
+        # (np.median of an even count is the mean of the middle two, as in C++), applied to the
+        # prediction before it is clamped again.
+        scale = float(np.median(g)) / float(np.median(p))
+        ps = np.maximum(scale * pred[valid], MIN_PRED_DEPTH_M)
+        self.scaled_pixels += int(g.size)
+        self.scaled_sum_rel += float(np.sum(np.abs(ps - g) / g))
+        ratio = np.maximum(ps / g, g / ps)
+        for k in range(3):
+            self.scaled_delta_count[k] += int(np.count_nonzero(ratio < DELTA_BASE ** (k + 1)))
 
     def _add_labels(self, pred: np.ndarray, gt: np.ndarray) -> None:
         c = self.num_classes
@@ -168,6 +184,8 @@ class Metrics:
         errors = (np.concatenate(self.sector_errors) if self.sector_errors
                   else np.zeros(0, dtype=np.float64))
 
+        ns = self.scaled_pixels
+
         def sector_fraction(count: int) -> Optional[float]:
             return count / errors.size if errors.size else None
 
@@ -181,6 +199,10 @@ class Metrics:
             "delta1": self.delta_count[0] / n if n > 0 else None,
             "delta2": self.delta_count[1] / n if n > 0 else None,
             "delta3": self.delta_count[2] / n if n > 0 else None,
+            "mre_median_scaled": self.scaled_sum_rel / ns if ns > 0 else None,
+            "delta1_median_scaled": self.scaled_delta_count[0] / ns if ns > 0 else None,
+            "delta2_median_scaled": self.scaled_delta_count[1] / ns if ns > 0 else None,
+            "delta3_median_scaled": self.scaled_delta_count[2] / ns if ns > 0 else None,
             "miou": float(np.mean([iou[k] for k in present])) if present else None,
             "macc": float(np.mean([acc[k] for k in present])) if present else None,
             "floor_iou": iou[self.floor_class],
