@@ -54,8 +54,9 @@ from fredsnet.model_config import ModelConfig  # noqa: E402
 
 FLOOR = "floor"
 # Settings a resumed run takes from this invocation rather than from the run: where and how
-# long it runs, not what it computes. (steps, amp, data and accum only when given.)
-RESUME_OVERRIDES = ("max_minutes", "export", "export_size", "threads", "val", "val_every",
+# long it runs, not what it computes (`out` too: a run folder may have been moved or copied,
+# and its log must follow its checkpoint). (steps, amp, data and accum only when given.)
+RESUME_OVERRIDES = ("out", "max_minutes", "export", "export_size", "threads", "val", "val_every",
                     "val_limit", "device", "workers", "cache")
 RESUME_IF_GIVEN = ("steps", "amp", "amp_dtype", "data", "accum", "sync_bn")
 
