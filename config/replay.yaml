@@ -15,7 +15,7 @@ camera:
   timeout_ms: 500
 
 model:
-  path: models/demo-lite-int8.safetensors
+  path: models/room-lite-int8.safetensors
   precision: int8
   threads: 2
 

@@ -48,7 +48,7 @@ say "dpkg records /etc/panonav/panonav.yaml as a conffile"
 (cd / && panonav replay --out "$tmp/replay" --threads 2 >"$tmp/replay.txt" 2>&1) ||
   { cat "$tmp/replay.txt" >&2; exit 1; }
 grep -q "8 frames: latency" "$tmp/replay.txt"
-grep -q "/usr/share/panonav/models/demo-lite-int8.safetensors" "$tmp/replay.txt"
+grep -q "/usr/share/panonav/models/room-lite-int8.safetensors" "$tmp/replay.txt"
 say "replay from /: $(grep -m1 "8 frames: latency" "$tmp/replay.txt")"
 
 # The /etc configuration: parses and checks, and its model is one the package installed.

@@ -22,7 +22,7 @@ if [ -x "$tmp/prefix/bin/panonav" ]; then
   (cd "$tmp" && "$tmp/prefix/bin/panonav" --version >/dev/null &&
     "$tmp/prefix/bin/panonav" replay --out "$tmp/replay" --threads 2 >"$tmp/replay.txt")
   grep -q "8 frames: latency" "$tmp/replay.txt"
-  grep -q "share/panonav/models/demo-lite-int8.safetensors" "$tmp/replay.txt"
+  grep -q "share/panonav/models/room-lite-int8.safetensors" "$tmp/replay.txt"
   echo "package check: the installed panonav replays its installed sample frames from $tmp"
   # The controller's side: the C example against the installed panonav::firmware_if, fed the
   # replay's CAN log; the daemon's STOP scan ends it at 0 m/s.

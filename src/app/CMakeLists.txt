@@ -83,7 +83,9 @@ target_compile_definitions(panonav_cli PRIVATE PANONAV_DATA_FROM_BIN="${panonav_
 target_link_libraries(panonav_cli PRIVATE panonav_daemon panonav panonav_warnings)
 install(TARGETS panonav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # What `panonav replay` with no --model / --frames runs, and the configurations, beside it.
-install(FILES ${PROJECT_SOURCE_DIR}/models/demo-lite-int8.safetensors
+install(FILES ${PROJECT_SOURCE_DIR}/models/room-lite-int8.safetensors
+              ${PROJECT_SOURCE_DIR}/models/room-lite.safetensors
+              ${PROJECT_SOURCE_DIR}/models/demo-lite-int8.safetensors
               ${PROJECT_SOURCE_DIR}/models/demo-lite.safetensors ${PROJECT_SOURCE_DIR}/models/README.md
         DESTINATION ${CMAKE_INSTALL_DATADIR}/panonav/models)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/panonav/data)

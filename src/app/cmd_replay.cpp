@@ -39,9 +39,9 @@
 namespace panonav::app {
 namespace {
 
-// The int8 demo model: within issue 9's accuracy budget of its fp32 weights
-// (models/demo-lite.safetensors, docs/QUANTISATION.md), so it is what the main job runs.
-constexpr const char* kDefaultModel = "models/demo-lite-int8.safetensors";
+// The int8 file of the default model, trained on photoreal rooms (models/README.md): what the
+// main job runs. The first demo model stays beside it for comparison.
+constexpr const char* kDefaultModel = "models/room-lite-int8.safetensors";
 // Replayed frames are stamped as if they came at 30 frames per second.
 constexpr std::uint64_t kFrameNs = 33333333;
 

@@ -42,7 +42,7 @@ struct CameraConfig {
 };
 
 struct ModelConfig {
-  std::string path = "models/demo-lite.safetensors";
+  std::string path = "models/room-lite.safetensors";
   int threads = 2;                 // engine threads, including the inference thread itself
   std::string precision = "fp32";  // must be what the weight file holds
   std::string isa;                 // "" = the best this CPU runs

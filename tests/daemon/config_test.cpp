@@ -24,7 +24,7 @@ TEST(DaemonConfig, EmptyFileGivesEveryDefault) {
   const DaemonConfig d;
   EXPECT_EQ(c->camera.backend, CameraBackend::kV4l2);
   EXPECT_EQ(c->camera.device, "/dev/video0");
-  EXPECT_EQ(c->model.path, "models/demo-lite.safetensors");
+  EXPECT_EQ(c->model.path, "models/room-lite.safetensors");
   EXPECT_EQ(c->can.base_id, 0x300u);
   EXPECT_EQ(c->free_space.sectors, nav::FreeSpaceOptions().sectors);
   EXPECT_EQ(c->free_space.mount_height_m, nav::FreeSpaceOptions().mount_height_m);

@@ -142,15 +142,15 @@ TEST(ReplayCli, SummariesLogAndOverlays) {
   EXPECT_EQ(data_lines, static_cast<int>(frames.size()));
 }
 
-// The README's main job: no --model means the shipped int8 demo model, whose sectors on the
-// sample scenes are the demo's (mean of per-scene medians 0.144 m when it shipped; the fp32
-// demo gives 0.228 m): a loose bound that a random or wrong model cannot meet.
-TEST(ReplayCli, DefaultModelIsTheInt8Demo) {
+// The README's main job: no --model means the shipped int8 default model, whose sectors on the
+// sample scenes are within a loose bound that a random or wrong model cannot meet (the
+// first demo's int8 file gave a mean of per-scene medians of 0.144 m, its fp32 file 0.228 m).
+TEST(ReplayCli, DefaultModelIsTheInt8RoomModel) {
   const std::string out = temp_dir("default_model");
   const auto r = panonav::testing::run_command("cd " + std::string(PANONAV_SOURCE_DIR) + " && " +
                                                kBin + " replay --out " + out + " --threads 2");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("models/demo-lite-int8.safetensors (256x128"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("models/room-lite-int8.safetensors (256x128"), std::string::npos) << r.out;
   const std::string key = "sector error over 8 scenes: mean of medians ";
   const std::size_t at = r.out.find(key);
   ASSERT_NE(at, std::string::npos) << r.out;
@@ -406,7 +406,7 @@ TEST(RunCli, TheReplayConfigurationRunsAnywhere) {
   // timeout(1) exits 124 when it had to send the signal; the daemon's own status is not seen.
   EXPECT_EQ(r.code, 124) << r.out;
   EXPECT_NE(r.out.find("running: camera replay data/scenes, model "
-                       "models/demo-lite-int8.safetensors"),
+                       "models/room-lite-int8.safetensors"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("CAN log out/run/can.log (as can0)"), std::string::npos) << r.out;

@@ -29,9 +29,11 @@ class ShippedModelsTest(unittest.TestCase):
             self.assertTrue(os.path.exists(os.path.join(helpers.REPO, doc["card"])), name)
 
     def test_int8_parent_is_the_shipped_fp32_file(self):
-        with open(os.path.join(MODELS, "demo-lite.safetensors"), "rb") as f:
-            digest = hashlib.sha256(f.read()).hexdigest()
-        self.assertIn("sha256 %s" % digest, provenance("demo-lite-int8.safetensors")["parent"])
+        for name in ("demo-lite", "room-lite"):
+            with open(os.path.join(MODELS, name + ".safetensors"), "rb") as f:
+                digest = hashlib.sha256(f.read()).hexdigest()
+            self.assertIn("sha256 %s" % digest, provenance(name + "-int8.safetensors")["parent"],
+                          name)
 
 
 if __name__ == "__main__":

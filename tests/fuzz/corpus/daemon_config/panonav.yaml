@@ -17,7 +17,7 @@ camera:
   filter: auto               # resize to the model input: auto | area | bilinear | bicubic
 
 model:
-  path: models/demo-lite.safetensors
+  path: models/room-lite.safetensors
   threads: 2                 # engine threads, the inference thread included
   precision: fp32            # fp32 | int8; must match the weight file
 
