@@ -26,6 +26,7 @@ if(PANONAV_WITH_PHOTOREAL)
   add_subdirectory(render)
   add_library(panonav_scenegen_photoreal STATIC scene_assembler.cpp room_plan.cpp room_shell.cpp
               furniture_roles.cpp furniture_placer.cpp robot_body.cpp furnished_scene.cpp
+              wall_decor.cpp
               photoreal_writer.cpp)
   target_link_libraries(panonav_scenegen_photoreal PRIVATE panonav_warnings
                         PUBLIC panonav_scenegen_lib panonav_scenegen_assets panonav_scenegen_render)

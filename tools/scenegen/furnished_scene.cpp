@@ -9,6 +9,7 @@
 #include "mesh_builder.hpp"
 #include "robot_body.hpp"
 #include "room_shell.hpp"
+#include "wall_decor.hpp"
 
 namespace panonav::scenegen {
 namespace {
@@ -137,6 +138,7 @@ Result<FurnishedScene> furnished_scene(const AssetLibrary& lib, std::uint64_t se
   const RobotBody body = add_robot_body(rng, cam, out);
   fs.robot_radius = body.base_radius;
   std::vector<std::array<double, 3>> keep_clear = add_fixtures(rng, fs.plan, out);
+  PANONAV_RETURN_IF_ERROR(add_wall_pictures(rng, fs.plan, lib, out));
   keep_clear.push_back({cx, cy, std::max(0.3, body.base_radius + 0.25)});
   auto furnished = furnish_room(rng, fs.plan, lib, keep_clear, out);
   if (!furnished) return furnished.status();
