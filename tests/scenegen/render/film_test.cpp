@@ -10,15 +10,15 @@ namespace panonav::scenegen {
 namespace {
 
 TEST(RenderFilm, SrgbCodingIsTheStandardCurve) {
-  EXPECT_FLOAT_EQ(decode_srgb_value(0.0f), 0.0f);
-  EXPECT_NEAR(decode_srgb_value(1.0f), 1.0f, 1e-6);
-  EXPECT_NEAR(decode_srgb_value(0.5f), 0.214041f, 1e-5);
+  EXPECT_FLOAT_EQ(srgb_to_linear(0.0f), 0.0f);
+  EXPECT_NEAR(srgb_to_linear(1.0f), 1.0f, 1e-6);
+  EXPECT_NEAR(srgb_to_linear(0.5f), 0.214041f, 1e-5);
   for (float x : {0.001f, 0.01f, 0.2f, 0.7f})
-    EXPECT_NEAR(decode_srgb_value(encode_srgb_value(x)), x, 1e-6);
+    EXPECT_NEAR(srgb_to_linear(linear_to_srgb(x)), x, 1e-6);
   FilmOptions f;
   f.tone_map = ToneMap::kClamp;
   std::vector<std::uint8_t> rgb;
-  encode_srgb({0.0f, 1.0f, decode_srgb_value(153.0f / 255.0f), 2.0f, -1.0f, 0.0031308f}, f, rgb);
+  encode_srgb({0.0f, 1.0f, srgb_to_linear(153.0f / 255.0f), 2.0f, -1.0f, 0.0031308f}, f, rgb);
   EXPECT_EQ(rgb, (std::vector<std::uint8_t>{0, 255, 153, 255, 0, 10}));
 }
 

@@ -5,6 +5,8 @@
 // part lose nothing visible and keep a furnished room's textures to a few megabytes.
 #pragma once
 
+#include "srgb.hpp"  // srgb_to_linear, linear_to_srgb
+
 #include <cstdint>
 #include <span>
 #include <string>
@@ -20,9 +22,5 @@ namespace panonav::scenegen {
 // max_side must be positive.
 TextureImage downscale_texture(std::string name, int width, int height,
                                std::span<const std::uint8_t> rgb, int max_side);
-
-// The sRGB transfer function and its inverse, for values in [0, 1].
-float srgb_to_linear(float v);
-float linear_to_srgb(float v);
 
 }  // namespace panonav::scenegen

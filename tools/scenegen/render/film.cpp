@@ -25,7 +25,7 @@ struct SrgbThresholds {
   float upper[256];  // linear value from which the code is at least k + 1 (upper[255] > 1)
   std::uint8_t start[kSteps + 1];
   SrgbThresholds() {
-    for (int k = 0; k < 255; ++k) upper[k] = decode_srgb_value((k + 0.5f) / 255.0f);
+    for (int k = 0; k < 255; ++k) upper[k] = srgb_to_linear((k + 0.5f) / 255.0f);
     upper[255] = 2.0f;
     int code = 0;
     for (int i = 0; i <= kSteps; ++i) {
@@ -95,14 +95,6 @@ void encode_srgb(const std::vector<float>& linear, const FilmOptions& film,
     if (film.tone_map == ToneMap::kReinhard) x = x * (1.0f + x / w2) / (1.0f + x);
     rgb[i] = table.encode(x);
   }
-}
-
-float decode_srgb_value(float e) {
-  return e <= 0.04045f ? e / 12.92f : std::pow((e + 0.055f) / 1.055f, 2.4f);
-}
-
-float encode_srgb_value(float l) {
-  return l <= 0.0031308f ? 12.92f * l : 1.055f * std::pow(l, 1.0f / 2.4f) - 0.055f;
 }
 
 }  // namespace panonav::scenegen

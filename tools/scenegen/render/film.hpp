@@ -5,6 +5,8 @@
 // blur, noise) run between exposure and the tone curve (camera_effects.hpp).
 #pragma once
 
+#include "srgb.hpp"  // srgb_to_linear, linear_to_srgb
+
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -46,9 +48,5 @@ void expose(std::vector<float>& linear, float exposure, const std::array<float, 
 // The tone curve and the sRGB transfer function to 8 bits (rounded to nearest).
 void encode_srgb(const std::vector<float>& linear, const FilmOptions& film,
                  std::vector<std::uint8_t>& rgb);
-
-// The exact sRGB transfer function and its inverse, on [0, 1].
-float decode_srgb_value(float encoded);
-float encode_srgb_value(float linear);
 
 }  // namespace panonav::scenegen

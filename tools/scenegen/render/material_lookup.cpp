@@ -13,7 +13,7 @@ namespace {
 struct SrgbTable {
   float value[256];
   SrgbTable() {
-    for (int i = 0; i < 256; ++i) value[i] = decode_srgb_value(static_cast<float>(i) / 255.0f);
+    for (int i = 0; i < 256; ++i) value[i] = srgb_to_linear(static_cast<float>(i) / 255.0f);
   }
 };
 
