@@ -84,11 +84,8 @@ std::vector<std::array<double, 3>> add_fixtures(Rng& rng, const RoomPlan& p, Sce
   const float g = static_cast<float>(rng.uniform(0.5, 0.85));
   concrete.diffuse = {g, g, g * 0.97f};
   const std::uint16_t mat = out.add_material(concrete);
-  double x1 = 0.0, y1 = 0.0;
-  for (const Outline2& v : p.outline) {
-    x1 = std::max(x1, v.x);
-    y1 = std::max(y1, v.y);
-  }
+  const Outline2 extent = room_extent(p);
+  const double x1 = extent.x, y1 = extent.y;
   // Columns in the corners of offices and corridors (where they are in real buildings).
   if (work && rng.chance(0.4)) {
     const double s = rng.uniform(0.25, 0.4);  // under the camera's 0.45 m from walls

@@ -158,11 +158,8 @@ class Placer {
 
   // Anywhere on the floor, squared with the room give or take a few degrees.
   Result<int> free_standing(std::size_t e, double jitter_deg = 12.0) {
-    double x1 = 0.0, y1 = 0.0;
-    for (const Outline2& v : plan_.outline) {
-      x1 = std::max(x1, v.x);
-      y1 = std::max(y1, v.y);
-    }
+    const Outline2 extent = room_extent(plan_);
+    const double x1 = extent.x, y1 = extent.y;
     for (int tries = 0; tries < 24; ++tries) {
       const double yaw =
           rng_.integer(0, 3) * kPi / 2 + rng_.uniform(-jitter_deg, jitter_deg) * kPi / 180.0;
@@ -201,11 +198,8 @@ class Placer {
     if (!any(Role::kRug)) return Status::ok();
     const std::size_t e = choose(Role::kRug);
     const FurnitureEntry& entry = lib_.furniture()[e];
-    double x1 = 0.0, y1 = 0.0;
-    for (const Outline2& v : plan_.outline) {
-      x1 = std::max(x1, v.x);
-      y1 = std::max(y1, v.y);
-    }
+    const Outline2 extent = room_extent(plan_);
+    const double x1 = extent.x, y1 = extent.y;
     for (int tries = 0; tries < 8; ++tries) {
       Footprint f{rng_.uniform(0.0, x1), rng_.uniform(0.0, y1),        entry.width_m,
                   entry.depth_m,         rng_.integer(0, 3) * kPi / 2, 0.0};

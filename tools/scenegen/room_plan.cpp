@@ -52,6 +52,15 @@ const char* room_kind_name(RoomKind kind) {
   return "room";
 }
 
+Outline2 room_extent(const RoomPlan& plan) {
+  Outline2 e;
+  for (const Outline2& v : plan.outline) {
+    e.x = std::max(e.x, v.x);
+    e.y = std::max(e.y, v.y);
+  }
+  return e;
+}
+
 double wall_length(const RoomPlan& plan, int wall) {
   const std::size_t n = plan.outline.size();
   const Outline2 a = plan.outline[static_cast<std::size_t>(wall) % n];

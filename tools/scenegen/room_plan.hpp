@@ -35,6 +35,9 @@ struct RoomPlan {
 
 RoomPlan random_room_plan(Rng& rng, RoomKind kind);
 
+// The largest x and y of the outline (its corners lie in [0, x] x [0, y]).
+Outline2 room_extent(const RoomPlan& plan);
+
 // Length of outline edge i and its inward unit normal.
 double wall_length(const RoomPlan& plan, int wall);
 Outline2 wall_inward(const RoomPlan& plan, int wall);

@@ -170,11 +170,8 @@ void add_door(Rng& rng, const RoomPlan& p, const Frame& f, const Opening& o, dou
 }
 
 void add_lamps(Rng& rng, const RoomPlan& p, const ShellMaterials& mats, SceneAssembler& out) {
-  double x1 = 0.0, y1 = 0.0;
-  for (const Outline2& v : p.outline) {
-    x1 = std::max(x1, v.x);
-    y1 = std::max(y1, v.y);
-  }
+  const Outline2 extent = room_extent(p);
+  const double x1 = extent.x, y1 = extent.y;
   std::vector<Vec2> poly;
   for (const Outline2& v : p.outline) poly.push_back({v.x, v.y});
   const int lamps = rng.integer(1, std::clamp(static_cast<int>(x1 * y1 / 6.0), 1, 6));
