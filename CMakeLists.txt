@@ -102,6 +102,10 @@ add_subdirectory(platform/can)
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_subdirectory(platform/linux)
 endif()
+add_subdirectory(platform/factory)
+# The public scan sender (panonav/can_scan_sender.hpp) speaks panonav_can.h: a user of the
+# library gets the protocol's C library and headers with it.
+target_link_libraries(panonav PUBLIC panonav_firmware_if)
 
 if(PANONAV_BUILD_CLI)
   include(GNUInstallDirs)
@@ -137,12 +141,24 @@ install(TARGETS panonav EXPORT panonavTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/panonav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# The motor controller's side of the CAN protocol, freestanding C99: panonav::firmware_if.
-install(TARGETS panonav_firmware_if EXPORT panonavTargets
+# The motor controller's side of the CAN protocol, freestanding C99: panonav::firmware_if, a
+# package of its own (find_package(panonav_firmware_if)) so that a C-only controller project
+# needs none of the C++ library's dependencies; find_package(panonav) brings it too.
+install(TARGETS panonav_firmware_if EXPORT panonav_firmware_ifTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES firmware_if/panonav_can.h firmware_if/scan_assembler.h firmware_if/motor_guard.h
               firmware_if/panonav.dbc
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/panonav/firmware_if)
+install(EXPORT panonav_firmware_ifTargets NAMESPACE panonav:: FILE panonav_firmware_ifTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav_firmware_if)
+configure_package_config_file(cmake/panonav_firmware_ifConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/panonav_firmware_ifConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav_firmware_if)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/panonav_firmware_ifConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/panonav_firmware_ifConfig.cmake
+              ${PROJECT_BINARY_DIR}/panonav_firmware_ifConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav_firmware_if)
 install(EXPORT panonavTargets NAMESPACE panonav:: FILE panonavTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav)
 configure_package_config_file(cmake/panonavConfig.cmake.in

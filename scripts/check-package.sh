@@ -1,17 +1,23 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Installs the build in build/ (or $1) to a temporary prefix and builds and runs tests/package, a
-# separate project that finds panonav with find_package.
+# Installs the build in build/ (or $1) to a temporary prefix, then builds the examples against it
+# as separate projects (find_package, installed headers only) and runs them: examples/embed
+# (camera -> engine -> sectors -> CAN log) on the sample frames, examples/motor_guard on its log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
-cmake -S tests/package -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
-cmake --build "$tmp/consumer" >/dev/null
-"$tmp/consumer/consumer" tests/fixtures/parity/tiny50/model.safetensors
-echo "package check: find_package(panonav) consumer built and ran"
+cmake -S examples/embed -B "$tmp/embed" -G Ninja -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
+cmake --build "$tmp/embed" >/dev/null
+"$tmp/embed/embed" models/room-lite-int8.safetensors data/scenes "$tmp/embed.log" >"$tmp/embed.txt"
+[ "$(grep -c '^frame [0-9]*: [0-9]* of 72 sectors free' "$tmp/embed.txt")" = 8 ] || {
+  echo "package check: examples/embed did not report 8 frames of 72 sectors:" >&2
+  cat "$tmp/embed.txt" >&2
+  exit 1
+}
+echo "package check: examples/embed built against the installed headers; $(tail -1 "$tmp/embed.txt")"
 # The installed program runs the main job from anywhere with its installed model and frames,
 # and holds no path of the build or source tree.
 if [ -x "$tmp/prefix/bin/panonav" ]; then
@@ -31,5 +37,8 @@ if [ -x "$tmp/prefix/bin/panonav" ]; then
   "$tmp/guard/motor_guard_replay" 1.0 <"$tmp/replay/can.log" >"$tmp/guard.txt"
   grep -q "^scan 8 at" "$tmp/guard.txt"
   grep -q "^final command: 0.00 m/s after 9 scans" "$tmp/guard.txt"
+  # The embedding example's log ends with the STOP scan too.
+  "$tmp/guard/motor_guard_replay" 1.0 <"$tmp/embed.log" >"$tmp/guard_embed.txt"
+  grep -q "^final command: 0.00 m/s after 9 scans" "$tmp/guard_embed.txt"
   echo "package check: examples/motor_guard built against panonav::firmware_if: $(tail -1 "$tmp/guard.txt")"
 fi

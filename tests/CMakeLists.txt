@@ -29,7 +29,7 @@ function(panonav_add_test name)
                        PROPERTIES LABELS unit)
 endfunction()
 
-foreach(area base kernels fft model nn vision app nav can scenegen eval camera daemon)
+foreach(area base kernels fft model nn vision app nav can scenegen eval camera daemon api)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

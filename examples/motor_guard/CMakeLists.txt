@@ -3,7 +3,8 @@
 # project would build it; scripts/check-package.sh builds and runs it in CI.
 cmake_minimum_required(VERSION 3.22)
 project(panonav_motor_guard_example LANGUAGES C)
-find_package(panonav 0.1 REQUIRED)
+# The protocol library alone: a C controller project needs nothing of the C++ library.
+find_package(panonav_firmware_if 0.1 REQUIRED)
 add_executable(motor_guard_replay main.c)
 set_target_properties(motor_guard_replay PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_compile_options(motor_guard_replay PRIVATE -Wall -Wextra -Werror -pedantic)

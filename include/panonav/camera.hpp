@@ -59,7 +59,7 @@ struct CameraStats {
 // messages.
 inline constexpr StatusCode kCameraTimeout = StatusCode::kDeadlineExceeded;
 // A replay that has delivered its last frame (and does not loop) says so with this code.
-inline constexpr StatusCode kCameraEndOfStream = StatusCode::kResourceExhausted;
+inline constexpr StatusCode kCameraEndOfStream = StatusCode::kEndOfStream;
 
 inline bool is_camera_timeout(const Status& s) {
   return s.code() == kCameraTimeout;

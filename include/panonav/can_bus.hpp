@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // A CAN bus as the daemon sees it: send a frame, receive one with a timeout. Backends live in
-// platform/ (SocketCAN, candump log files); tests use a mock. The protocol on top is
-// firmware_if/panonav_can.h.
+// the library (panonav/can_buses.hpp opens them: SocketCAN, candump log files); tests use a mock.
+// The protocol on top is panonav_can.h (panonav::firmware_if), sent by panonav/can_scan_sender.hpp.
 #pragma once
 
 #include <array>
@@ -37,11 +37,14 @@ class CanBus {
   virtual Status send(const CanFrame& frame) = 0;
   // Marks where one scan's frames end, so a backend that must drop can drop whole scans.
   virtual void end_of_scan() {}
-  // kNotFound when no frame arrived within `timeout`.
+  // DeadlineExceeded when no frame arrived within `timeout`; EndOfStream when a finite source
+  // (a log file) has no more frames.
   virtual Result<CanFrame> receive(std::chrono::milliseconds timeout) = 0;
   virtual CanBusCounters counters() const { return {}; }
   // True while the bus or controller reports a fault (bus-off, error passive).
   virtual bool faulted() const { return false; }
+  // Writes out what the backend still holds (SocketCAN's queue); after the STOP scan, say.
+  virtual Status flush() { return Status::ok(); }
 };
 
 }  // namespace panonav

@@ -7,44 +7,25 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
+#include "panonav/isa.hpp"
 #include "panonav/model.hpp"
 #include "panonav/status.hpp"
 
 namespace panonav {
 
+namespace nn {
+struct EngineState;  // defined in the library, not part of the API
+struct EngineAccess;
+}  // namespace nn
+
 struct EngineOptions {
-  int threads = 1;       // including the calling thread
-  std::string isa;       // "" = best for this CPU; else scalar, avx2, avx512, neon
-  bool profile = false;  // time every layer (adds two clock reads per layer)
-  // fp32 models only: build the int8 graph's operators and tensors in fp32 and record the
-  // range of every tensor the int8 graph quantises (activation_ranges()). For calibration
-  // (`panonav calibrate`, tools/quantize.py); outputs equal the fp32 graph's up to rounding.
-  bool calibrate = false;
-};
-
-// Calibration: the observed range of one int8 tensor over the frames run so far.
-struct ActivationRange {
-  std::string name;
-  double min = 0.0, max = 0.0;            // over all frames
-  double mean_min = 0.0, mean_max = 0.0;  // per-frame minimum and maximum, averaged
-  // Per-frame quantiles (0.1 % / 99.9 % and 0.01 % / 99.99 % of the tensor's values), averaged.
-  double p999_lo = 0.0, p999_hi = 0.0, p9999_lo = 0.0, p9999_hi = 0.0;
-  std::uint64_t frames = 0;
-};
-
-// Calibration: how the quantiser makes one int8 convolution from the fp32 file.
-struct QuantisedConv {
-  std::string store;  // X: X.weight in, X.qweight / X.wscale / X.bias_q out
-  std::string bias;   // fp32 bias tensor, "" if none
-  std::string bn;     // BatchNorm folded in, "" if none
-  bool bn_scale_only = false;
-  std::string input;   // the input activation (its scale is the bias scale's s_in)
-  std::string group;   // non-empty: the group's convs share one weight scale per output channel
-  std::string output;  // the output activation (s_out)
-  std::string prelu;   // PReLU slope tensor, "" if none
+  int threads = 1;         // including the calling thread
+  std::optional<Isa> isa;  // unset: PANONAV_ISA if set, else the best this CPU runs
+  bool profile = false;    // time every layer (adds two clock reads per layer)
 };
 
 // Views into the engine's arena, valid until the next run() or the engine's destruction.
@@ -100,17 +81,14 @@ class Engine {
   const char* isa_name() const;
   // Per-layer timings of the last run (empty unless options.profile).
   std::span<const LayerProfile> profile() const;
-  // "fp32", "int8" (from the file's precision) or "fp32-calibration".
+  // "fp32" or "int8" (from the file's precision); "fp32-calibration" for the engines
+  // `panonav calibrate` builds.
   const char* precision() const;
-  // Calibration engines only (else empty).
-  std::span<const ActivationRange> activation_ranges() const;
-  std::span<const QuantisedConv> quantised_convs() const;
-
-  struct Impl;
 
  private:
-  explicit Engine(std::unique_ptr<Impl> impl);
-  std::unique_ptr<Impl> impl_;
+  friend struct nn::EngineAccess;  // calibration and the operator table (src/nn)
+  explicit Engine(std::unique_ptr<nn::EngineState> state);
+  std::unique_ptr<nn::EngineState> impl_;
 };
 
 }  // namespace panonav

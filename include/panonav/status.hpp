@@ -21,6 +21,7 @@ enum class StatusCode : std::uint8_t {
   kIoError,             // the operating system refused a read or write
   kInternal,
   kDeadlineExceeded,  // nothing arrived within the time allowed (a camera frame, say)
+  kEndOfStream,       // a finite source has delivered everything (a replay's last frame)
 };
 
 const char* status_code_name(StatusCode code);
@@ -66,6 +67,12 @@ inline Status io_error(std::string m) {
 }
 inline Status internal_error(std::string m) {
   return {StatusCode::kInternal, std::move(m)};
+}
+inline Status deadline_exceeded(std::string m) {
+  return {StatusCode::kDeadlineExceeded, std::move(m)};
+}
+inline Status end_of_stream(std::string m) {
+  return {StatusCode::kEndOfStream, std::move(m)};
 }
 
 // A value or the Status that explains why there is none.

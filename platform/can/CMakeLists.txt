@@ -12,4 +12,3 @@ target_include_directories(panonav_can PUBLIC ${PROJECT_SOURCE_DIR}/platform)
 # The sender encodes with the freestanding protocol library; its objects also go into
 # libpanonav so that users of the installed library need nothing more.
 target_link_libraries(panonav_can PUBLIC panonav_firmware_if)
-target_sources(panonav PRIVATE $<TARGET_OBJECTS:panonav_firmware_if_objects>)

@@ -228,7 +228,7 @@ Result<CanFrame> CanLogBus::receive(std::chrono::milliseconds) {
     }
     return r;
   }
-  return not_found("CAN log '" + path_ + "': end of file");
+  return end_of_stream("CAN log '" + path_ + "': end of file");
 }
 
 Status CanLogBus::flush() {

@@ -43,11 +43,11 @@ class CanLogBus : public CanBus {
   ~CanLogBus() override;
 
   Status send(const CanFrame& frame) override;
-  // The next frame of the file (the timeout does not apply), kNotFound at its end.
+  // The next frame of the file (the timeout does not apply), EndOfStream at its end.
   Result<CanFrame> receive(std::chrono::milliseconds timeout) override;
   CanBusCounters counters() const override { return counters_; }
   // Nothing to do: send() leaves nothing buffered. Kept for the backends' common interface.
-  Status flush();
+  Status flush() override;
 
  private:
   CanLogBus(std::FILE* file, std::string path, std::string iface, Clock clock, bool writer);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "can/can_scan_sender.hpp"
+#include "panonav/can_scan_sender.hpp"
 
 #include <algorithm>
 #include <cstring>

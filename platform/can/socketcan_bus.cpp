@@ -202,7 +202,8 @@ Result<CanFrame> SocketCanBus::receive(std::chrono::milliseconds timeout) {
         deadline - std::chrono::steady_clock::now());
     pollfd p{fd_, POLLIN, 0};
     const int r = ::poll(&p, 1, static_cast<int>(left.count() < 0 ? 0 : left.count()));
-    if (r == 0) return not_found("SocketCAN '" + options_.interface + "': no frame in time");
+    if (r == 0)
+      return deadline_exceeded("SocketCAN '" + options_.interface + "': no frame in time");
     if (r < 0 && errno == EINTR) continue;
     if (r < 0)
       return io_error("SocketCAN '" + options_.interface + "': poll: " + errno_text(errno));

@@ -46,7 +46,7 @@ class SocketCanBus : public CanBus {
   bool faulted() const override { return faulted_; }
 
   // Writes what the queue holds until the kernel refuses; reads pending error frames.
-  Status flush();
+  Status flush() override;
   bool is_open() const { return fd_ >= 0; }
   size_t queued() const { return queue_.size(); }
 

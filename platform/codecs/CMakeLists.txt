@@ -11,7 +11,8 @@ else()
   set(panonav_image_codecs image_codecs_disabled.cpp)
 endif()
 
-panonav_add_component(codecs file_bytes.cpp npy_file.cpp image_file.cpp ${panonav_image_codecs})
+panonav_add_component(codecs file_bytes.cpp npy_file.cpp image_file.cpp image_io_api.cpp
+                      ${panonav_image_codecs})
 target_include_directories(panonav_codecs PUBLIC ${PROJECT_SOURCE_DIR}/platform)
 if(PANONAV_WITH_IMAGE_IO)
   target_link_libraries(panonav_codecs PUBLIC PNG::PNG JPEG::JPEG)

@@ -35,10 +35,6 @@ endif()
 if(PANONAV_WITH_SYSTEMD)
   target_link_libraries(panonav_daemon PRIVATE PkgConfig::LIBSYSTEMD)
 endif()
-if(TARGET panonav_libcamera)
-  target_link_libraries(panonav_daemon PRIVATE panonav_libcamera)
-  target_compile_definitions(panonav_daemon PRIVATE PANONAV_HAVE_LIBCAMERA)
-endif()
 
 add_executable(panonav_cli main.cpp cli_args.cpp cli_help.cpp command_specs.cpp json_text.cpp
                cmd_infer.cpp cmd_bench.cpp cmd_sectors.cpp sectors_report.cpp cmd_eval.cpp cmd_record.cpp

@@ -124,6 +124,14 @@ Result<int> Args::get_int(std::string_view name) const {
   return parse_int(*o, o->fallback);
 }
 
+Result<std::optional<Isa>> Args::get_isa(std::string_view name) const {
+  const std::string value = get(name);
+  if (value.empty()) return std::optional<Isa>();
+  Result<Isa> isa = parse_isa(value);
+  if (!isa) return invalid_argument(dashed(name) + ": " + isa.status().message());
+  return std::optional<Isa>(*isa);
+}
+
 Result<int> Args::get_int_or(std::string_view name, int fallback) const {
   const OptionSpec* o = spec_->find(name);
   if (o == nullptr || !o->is_integer()) {

@@ -6,11 +6,13 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "panonav/isa.hpp"
 #include "panonav/status.hpp"
 
 namespace panonav::app {
@@ -71,6 +73,8 @@ class Args {
   // the second form, for defaults that depend on other input). Errors name the option.
   Result<int> get_int(std::string_view name) const;
   Result<int> get_int_or(std::string_view name, int fallback) const;
+  // An ISA option: absent or "" is unset (PANONAV_ISA, else the best for this CPU).
+  Result<std::optional<Isa>> get_isa(std::string_view name) const;
 
  private:
   const CommandSpec* spec_ = nullptr;

@@ -55,7 +55,9 @@ int cmd_bench(const Args& args) {
   if (!model) return fail(model.status());
   EngineOptions opts;
   opts.threads = *threads;
-  opts.isa = args.get("isa");
+  auto requested_isa = args.get_isa("isa");
+  if (!requested_isa) return fail(requested_isa.status());
+  opts.isa = *requested_isa;
   opts.profile = true;
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());

@@ -17,6 +17,7 @@
 #include "app/replay_frames.hpp"
 #include "base/file_io.hpp"
 #include "codecs/image_file.hpp"
+#include "nn/calibration.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 
@@ -54,8 +55,7 @@ int cmd_calibrate(const Args& args) {
   const FredsnetConfig& cfg = model->config();
   EngineOptions opts;
   opts.threads = *threads;
-  opts.calibrate = true;
-  auto engine = Engine::create(*model, opts);
+  auto engine = nn::create_calibration_engine(*model, opts);
   if (!engine) return fail(engine.status());
 
   std::vector<float> input;
@@ -76,7 +76,7 @@ int cmd_calibrate(const Args& args) {
   std::fprintf(fp, "{\"model\": %s, \"scenes\": %s, \"frames\": %zu,\n \"activations\": {",
                json_quote(model_path).c_str(), json_quote(dir).c_str(), frames->size());
   bool first = true;
-  for (const ActivationRange& r : engine->activation_ranges()) {
+  for (const ActivationRange& r : nn::activation_ranges(*engine)) {
     std::fprintf(fp,
                  "%s\n  %s: {\"min\": %s, \"max\": %s, \"mean_min\": %s, \"mean_max\": %s, "
                  "\"p999_lo\": %s, \"p999_hi\": %s, \"p9999_lo\": %s, \"p9999_hi\": %s}",
@@ -88,7 +88,7 @@ int cmd_calibrate(const Args& args) {
   }
   std::fprintf(fp, "},\n \"convs\": [");
   first = true;
-  for (const QuantisedConv& c : engine->quantised_convs()) {
+  for (const QuantisedConv& c : nn::quantised_convs(*engine)) {
     std::fprintf(fp,
                  "%s\n  {\"store\": %s, \"bias\": %s, \"bn\": %s, \"bn_scale_only\": %s, "
                  "\"input\": %s, \"group\": %s, \"output\": %s, \"prelu\": %s}",
@@ -100,8 +100,8 @@ int cmd_calibrate(const Args& args) {
   }
   std::fprintf(fp, "]}\n");
   if (Status s = out->commit(); !s) return fail(s);
-  std::printf("calibrated %zu tensors over %zu frames -> %s\n", engine->activation_ranges().size(),
-              frames->size(), out_path.c_str());
+  std::printf("calibrated %zu tensors over %zu frames -> %s\n",
+              nn::activation_ranges(*engine).size(), frames->size(), out_path.c_str());
   return 0;
 }
 

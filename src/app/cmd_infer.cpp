@@ -159,7 +159,9 @@ int cmd_infer(const Args& args) {
 
   EngineOptions opts;
   opts.threads = *threads;
-  opts.isa = args.get("isa");
+  auto isa = args.get_isa("isa");
+  if (!isa) return fail(isa.status());
+  opts.isa = *isa;
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());
   InferenceOutputs out;

@@ -76,12 +76,12 @@ Result<Report> make_report(const Model& model, const EngineOptions& opts) {
   r.tensors = model.tensors().size();
   PANONAV_ASSIGN_OR_RETURN(r.plan, Engine::plan(model.config(), opts));
   r.threads = opts.threads;
-  // The name Engine::plan resolved "" to (nn::choose_isa: PANONAV_ISA, else the best).
-  if (opts.isa.empty()) {
+  // The ISA Engine::plan resolved an unset choice to (nn::choose_isa: PANONAV_ISA, else the best).
+  if (!opts.isa) {
     PANONAV_ASSIGN_OR_RETURN(kernels::Isa isa, kernels::selected_isa());
     r.isa = kernels::isa_name(isa);
   } else {
-    r.isa = opts.isa;
+    r.isa = isa_name(*opts.isa);
   }
   read_provenance(model, r);
   return r;
@@ -187,7 +187,9 @@ int cmd_inspect(const Args& args) {
   if (!model) return fail(model.status());
   EngineOptions opts;
   opts.threads = *threads;
-  opts.isa = args.get("isa");
+  auto isa = args.get_isa("isa");
+  if (!isa) return fail(isa.status());
+  opts.isa = *isa;
   auto report = make_report(*model, opts);
   if (!report) return fail(report.status());
   if (!report->provenance_warning.empty()) {

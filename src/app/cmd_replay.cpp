@@ -29,11 +29,11 @@
 #include "app/scene_options.hpp"
 #include "app/self_mask_file.hpp"
 #include "can/can_log_bus.hpp"
-#include "can/can_scan_sender.hpp"
 #include "codecs/image_file.hpp"
 #include "eval/scene_meta.hpp"
 #include "eval/sector_errors.hpp"
 #include "kernels/dispatch.hpp"
+#include "panonav/can_scan_sender.hpp"
 #include "vision/preprocessor.hpp"
 
 namespace panonav::app {

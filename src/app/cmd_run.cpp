@@ -108,11 +108,11 @@ int cmd_run(const Args& args) {
   LogQueue log(STDERR_FILENO, "panonav: ");
   if (Status s = log.start(); !s.is_ok()) return fail(s);
   PipelineOptions po = pipeline_options(*config, log);
-  po.flush = bus->flush;
+  po.flush = [raw = bus->get()] { return raw->flush(); };
   if (auto isa = kernels::parse_isa(engine->isa_name())) po.isa = *isa;
   auto perception = Perception::create(*engine, config->free_space);
   if (!perception) return fail(perception.status());
-  auto pipeline = Pipeline::create(**camera, *perception, *bus->bus, po);
+  auto pipeline = Pipeline::create(**camera, *perception, **bus, po);
   if (!pipeline) return fail(pipeline.status());
   if (Status s = (*pipeline)->start(); !s.is_ok()) return fail(s);
 

@@ -200,10 +200,10 @@ Status parse_model(const Section& s, ModelConfig& m) {
   int precision = m.precision == "int8" ? 1 : 0;
   PANONAV_RETURN_IF_ERROR(s.choice("precision", {"fp32", "int8"}, &precision));
   m.precision = precision == 1 ? "int8" : "fp32";
-  int isa = 0;
-  const char* isas[] = {"", "scalar", "avx2", "avx512", "neon"};
+  int isa = m.isa ? static_cast<int>(*m.isa) + 1 : 0;
   PANONAV_RETURN_IF_ERROR(s.choice("isa", {"", "scalar", "avx2", "avx512", "neon"}, &isa));
-  m.isa = isas[isa];
+  // The choices after "" are the Isa values in their declaration order (panonav/isa.hpp).
+  m.isa = isa == 0 ? std::optional<Isa>() : std::optional<Isa>(static_cast<Isa>(isa - 1));
   return Status::ok();
 }
 
@@ -382,20 +382,6 @@ Status parse_root(const YAML::Node& root, DaemonConfig& c) {
 }
 
 }  // namespace
-
-const char* camera_backend_name(CameraBackend backend) {
-  switch (backend) {
-    case CameraBackend::kV4l2:
-      return "v4l2";
-    case CameraBackend::kLibcamera:
-      return "libcamera";
-    case CameraBackend::kReplay:
-      return "replay";
-    case CameraBackend::kRecording:
-      return "recording";
-  }
-  return "unknown";
-}
 
 bool daemon_config_available() {
   return true;

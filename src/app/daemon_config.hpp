@@ -10,34 +10,25 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "nav/free_space_options.hpp"
+#include "panonav/cameras.hpp"
+#include "panonav/can_buses.hpp"
+#include "panonav/isa.hpp"
 #include "panonav/pixel_format.hpp"
 #include "panonav/status.hpp"
 #include "vision/preprocessor.hpp"
 
 namespace panonav::app {
 
-enum class CameraBackend : std::uint8_t { kV4l2, kLibcamera, kReplay, kRecording };
-const char* camera_backend_name(CameraBackend backend);
-
-struct CameraConfig {
-  CameraBackend backend = CameraBackend::kV4l2;
-  // v4l2: the device path; libcamera: the camera id ("" = the first); replay: a folder of
-  // PNG/JPEG frames; recording: a raw recording file.
-  std::string device = "/dev/video0";
-  PixelFormat format = PixelFormat::kYuyv;  // v4l2 and libcamera
-  int width = 1920;
-  int height = 960;
-  int buffers = 4;
+// The camera section: what open_camera() takes (panonav/cameras.hpp), and what the daemon does
+// with the frames.
+struct CameraConfig : CameraOptions {
   int timeout_ms = 500;  // no frame for this long is a camera fault
-  // Replay backends only.
-  bool loop = false;
-  bool realtime_pacing = true;  // false: as fast as the pipeline takes frames
-  double fps = 30.0;            // image folders without a timestamps file
   vision::PreprocessFilter filter = vision::PreprocessFilter::kAuto;
 };
 
@@ -45,10 +36,10 @@ struct ModelConfig {
   std::string path = "models/room-lite.safetensors";
   int threads = 2;                 // engine threads, including the inference thread itself
   std::string precision = "fp32";  // must be what the weight file holds
-  std::string isa;                 // "" = the best this CPU runs
+  std::optional<Isa> isa;          // unset: PANONAV_ISA, else the best this CPU runs
 };
 
-enum class CanBackend : std::uint8_t { kSocketCan, kLog };
+using CanBackend = CanBusBackend;  // panonav/can_buses.hpp
 
 struct CanConfig {
   CanBackend backend = CanBackend::kSocketCan;

@@ -4,10 +4,6 @@
 
 namespace panonav::app {
 
-const char* camera_backend_name(CameraBackend backend) {
-  return backend == CameraBackend::kV4l2 ? "v4l2" : "other";
-}
-
 bool daemon_config_available() {
   return false;
 }

@@ -36,10 +36,10 @@
 #include "app/newest_slot.hpp"
 #include "app/scene_inference.hpp"
 #include "base/aligned_buffer.hpp"
-#include "can/can_scan_sender.hpp"
 #include "kernels/dispatch.hpp"
 #include "panonav/camera.hpp"
 #include "panonav/can_bus.hpp"
+#include "panonav/can_scan_sender.hpp"
 #include "vision/preprocessor.hpp"
 
 namespace panonav::app {

@@ -25,6 +25,8 @@ const char* status_code_name(StatusCode code) {
       return "Internal";
     case StatusCode::kDeadlineExceeded:
       return "DeadlineExceeded";
+    case StatusCode::kEndOfStream:
+      return "EndOfStream";
   }
   return "Unknown";
 }

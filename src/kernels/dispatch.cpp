@@ -78,35 +78,6 @@ const IsaTable& table() {
 
 }  // namespace
 
-const char* isa_name(Isa isa) {
-  switch (isa) {
-    case Isa::kScalar:
-      return "scalar";
-    case Isa::kAvx2:
-      return "avx2";
-    case Isa::kAvx512:
-      return "avx512";
-    case Isa::kNeon:
-      return "neon";
-  }
-  return "unknown";
-}
-
-Result<Isa> parse_isa(std::string_view name) {
-  for (Isa isa : {Isa::kScalar, Isa::kAvx2, Isa::kAvx512, Isa::kNeon}) {
-    if (name == isa_name(isa)) return isa;
-  }
-  return invalid_argument("unknown ISA '" + std::string(name) +
-                          "' (expected one of: scalar, avx2, avx512, neon)");
-}
-
-bool isa_usable(Isa isa) {
-  for (Isa u : usable_isas()) {
-    if (u == isa) return true;
-  }
-  return false;
-}
-
 std::span<const Isa> usable_isas() {
   const IsaTable& t = table();
   return {t.list.data(), t.size};
@@ -174,3 +145,37 @@ Isa selected_isa_or_scalar() {
 }
 
 }  // namespace panonav::kernels
+
+// The public names of panonav/isa.hpp.
+namespace panonav {
+
+const char* isa_name(Isa isa) {
+  switch (isa) {
+    case Isa::kScalar:
+      return "scalar";
+    case Isa::kAvx2:
+      return "avx2";
+    case Isa::kAvx512:
+      return "avx512";
+    case Isa::kNeon:
+      return "neon";
+  }
+  return "unknown";
+}
+
+Result<Isa> parse_isa(std::string_view name) {
+  for (Isa isa : {Isa::kScalar, Isa::kAvx2, Isa::kAvx512, Isa::kNeon}) {
+    if (name == isa_name(isa)) return isa;
+  }
+  return invalid_argument("unknown ISA '" + std::string(name) +
+                          "' (expected one of: scalar, avx2, avx512, neon)");
+}
+
+bool isa_usable(Isa isa) {
+  for (Isa u : kernels::usable_isas()) {
+    if (u == isa) return true;
+  }
+  return false;
+}
+
+}  // namespace panonav

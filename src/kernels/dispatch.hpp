@@ -7,23 +7,16 @@
 #include <span>
 #include <string_view>
 
+#include "panonav/isa.hpp"
 #include "panonav/status.hpp"
 
 namespace panonav::kernels {
 
-enum class Isa : std::uint8_t {
-  kScalar,  // portable C++, every target
-  kAvx2,    // x86-64 AVX2 + FMA3
-  kAvx512,  // x86-64 AVX-512 F, BW, VL, DQ (+ AVX2, FMA3); a Xeon Phi (F only) gets kAvx2
-  kNeon,    // aarch64 Advanced SIMD (baseline there)
-};
-
-// "scalar", "avx2", "avx512", "neon": the spellings PANONAV_ISA accepts.
-const char* isa_name(Isa isa);
-Result<Isa> parse_isa(std::string_view name);
-
-// True if this binary contains kernels for `isa` and the CPU (and OS) can execute them.
-bool isa_usable(Isa isa);
+// The public enumeration and its names (panonav/isa.hpp), used here under the kernels' names.
+using panonav::Isa;
+using panonav::isa_name;
+using panonav::isa_usable;
+using panonav::parse_isa;
 
 // Every usable ISA, best first; always ends with kScalar. Tests iterate it to cover each variant.
 std::span<const Isa> usable_isas();

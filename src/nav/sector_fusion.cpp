@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-namespace panonav::nav {
+namespace panonav {
 
 const char* sector_source_name(SectorSource source) {
   switch (source) {
@@ -20,6 +20,8 @@ const char* sector_source_name(SectorSource source) {
   }
   return "none";
 }
+
+namespace nav {
 
 FusedSector fuse_sector(const BoundaryEvidence& b, const DepthEvidence& d, const FusionRules& r) {
   FusedSector f;
@@ -77,4 +79,5 @@ FusedSector fuse_sector(const BoundaryEvidence& b, const DepthEvidence& d, const
   return f;
 }
 
-}  // namespace panonav::nav
+}  // namespace nav
+}  // namespace panonav

@@ -6,21 +6,14 @@
 
 #include <cstdint>
 
+#include "panonav/free_space.hpp"
 #include "panonav/sectors.hpp"
 
 namespace panonav::nav {
 
-// Which evidence decided a sector (FreeSpaceDiagnostics::source).
-enum class SectorSource : std::uint8_t {
-  kNoEvidence = 0,  // too few valid depth pixels, or neither kind says anything: unknown
-  kBoundary = 1,    // the floor boundary alone (free, or an obstacle depth does not see)
-  kDepth = 2,       // the scaled depth alone (no boundary, or it contradicts a free boundary)
-  kBoth = 3,        // boundary and depth agree on an obstacle
-  kDisagree = 4,    // boundary and depth obstacle ranges too far apart: the nearer, or unknown
-};
-
-// "none", "boundary", "depth", "both", "disagree".
-const char* sector_source_name(SectorSource source);
+// The public enumeration (panonav/free_space.hpp) under the nav code's names.
+using panonav::sector_source_name;
+using panonav::SectorSource;
 
 struct BoundaryEvidence {
   int columns = 0;      // image columns whose boundary falls in the sector; 0: none

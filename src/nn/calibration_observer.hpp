@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "kernels/f32_pointwise.hpp"
+#include "nn/calibration.hpp"
 #include "nn/graph.hpp"
-#include "panonav/engine.hpp"
 
 namespace panonav::nn {
 

@@ -5,13 +5,13 @@
 
 namespace panonav::nn {
 
-Result<kernels::Isa> choose_isa(const std::string& name) {
-  if (name.empty()) return kernels::selected_isa();
-  PANONAV_ASSIGN_OR_RETURN(kernels::Isa isa, kernels::parse_isa(name));
-  if (!kernels::isa_usable(isa)) {
-    return unsupported(std::string("ISA '") + name + "' is not usable on this CPU or build");
+Result<kernels::Isa> choose_isa(std::optional<Isa> requested) {
+  if (!requested) return kernels::selected_isa();
+  if (!kernels::isa_usable(*requested)) {
+    return unsupported(std::string("ISA '") + isa_name(*requested) +
+                       "' is not usable on this CPU or build");
   }
-  return isa;
+  return *requested;
 }
 
 namespace {

@@ -4,6 +4,7 @@
 // the same bits. fp32 and int8 layers share the runner; only the kernel family differs.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "base/aligned_buffer.hpp"
@@ -61,7 +62,8 @@ using S8ConvRunner = PackedConvRunner<S8ConvFamily>;
 extern template class PackedConvRunner<F32ConvFamily>;
 extern template class PackedConvRunner<S8ConvFamily>;
 
-// The ISA named by options ("" = best for this CPU, or PANONAV_ISA), or why it cannot be used.
-Result<kernels::Isa> choose_isa(const std::string& name);
+// The ISA the options ask for (unset: PANONAV_ISA, else the best for this CPU), or why it
+// cannot be used.
+Result<kernels::Isa> choose_isa(std::optional<Isa> requested);
 
 }  // namespace panonav::nn

@@ -66,7 +66,7 @@ nn::MemoryPlan plan_graph(Graph& g) {
 }
 
 // An int8 resize's source taps per input: out.w x-taps then out.h y-taps.
-void resize_taps(const Engine::Impl& m, nn::TensorRef out, std::span<const nn::TensorRef> ins,
+void resize_taps(const nn::EngineState& m, nn::TensorRef out, std::span<const nn::TensorRef> ins,
                  kernels::ResizeMode mode, float factor, std::vector<kernels::S8ResizeTap>& taps) {
   const nn::TensorDesc& o = m.desc(out);
   taps.resize(ins.size() * static_cast<std::size_t>(o.w + o.h));
@@ -87,10 +87,7 @@ std::size_t fft_bytes(const Graph& g) {
 }  // namespace
 
 Result<Engine::Plan> Engine::plan(const FredsnetConfig& config, const EngineOptions& options) {
-  PANONAV_ASSIGN_OR_RETURN(
-      Graph g,
-      nn::build_fredsnet(config, nullptr,
-                         options.calibrate ? nn::GraphMode::kCalibration : nn::GraphMode::kFp32));
+  PANONAV_ASSIGN_OR_RETURN(Graph g, nn::build_fredsnet(config, nullptr, nn::GraphMode::kFp32));
   finish_graph(g, std::max(1, options.threads));
   const nn::MemoryPlan mp = plan_graph(g);
   Plan p;
@@ -111,20 +108,48 @@ Result<std::size_t> Engine::arena_bytes(const Model& model, const EngineOptions&
   return p.memory.arena_bytes;
 }
 
+// The engine's creation, for inference (Engine::create) and for calibration (calibration.hpp).
+struct nn::EngineAccess {
+  static Result<Engine> create(const Model& model, const EngineOptions& options,
+                               std::span<std::byte> arena, bool calibrate);
+  static const nn::EngineState& state(const Engine& e) { return *e.impl_; }
+};
+
 Result<Engine> Engine::create(const Model& model, const EngineOptions& options,
                               std::span<std::byte> arena) {
+  return nn::EngineAccess::create(model, options, arena, false);
+}
+
+Result<Engine> nn::create_calibration_engine(const Model& model, const EngineOptions& options) {
+  return EngineAccess::create(model, options, {}, true);
+}
+
+std::span<const ActivationRange> nn::activation_ranges(const Engine& engine) {
+  const EngineState& m = EngineAccess::state(engine);
+  if (!m.calibration) return {};
+  return m.calibration->ranges();
+}
+
+std::span<const QuantisedConv> nn::quantised_convs(const Engine& engine) {
+  const EngineState& m = EngineAccess::state(engine);
+  if (!m.calibration) return {};
+  return m.calibration->quantised_convs();
+}
+
+Result<Engine> nn::EngineAccess::create(const Model& model, const EngineOptions& options,
+                                        std::span<std::byte> arena, bool calibrate) {
   if (options.threads < 1 || options.threads > 256) {
     return invalid_argument("threads must be 1..256, got " + std::to_string(options.threads));
   }
-  auto impl = std::make_unique<Impl>();
+  auto impl = std::make_unique<nn::EngineState>();
   impl->config = model.config();
   impl->options = options;
-  if (options.calibrate && model.config().is_int8()) {
+  if (calibrate && model.config().is_int8()) {
     return invalid_argument(model.source_name() +
                             ": calibration runs an fp32 model; this one is already int8");
   }
   impl->mode = model.config().is_int8() ? nn::GraphMode::kInt8
-               : options.calibrate      ? nn::GraphMode::kCalibration
+               : calibrate              ? nn::GraphMode::kCalibration
                                         : nn::GraphMode::kFp32;
   PANONAV_ASSIGN_OR_RETURN(impl->graph, nn::build_fredsnet(model.config(), &model, impl->mode));
   finish_graph(impl->graph, options.threads);
@@ -218,7 +243,7 @@ Status Engine::run(const float* rgb, std::size_t row_stride, InferenceOutputs* o
   if (row_stride < static_cast<std::size_t>(impl_->config.input_w) * 3) {
     return invalid_argument("run: row stride smaller than width * 3");
   }
-  Impl& m = *impl_;
+  nn::EngineState& m = *impl_;
   const FrameInput in{rgb, row_stride};
   nn::CalibrationObserver* const observer = m.calibration.get();
   if (observer != nullptr) observer->begin_frame();
@@ -244,7 +269,7 @@ Status Engine::run(const float* rgb, std::size_t row_stride, InferenceOutputs* o
   return Status::ok();
 }
 
-Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Engine::Engine(std::unique_ptr<nn::EngineState> state) : impl_(std::move(state)) {}
 Engine::Engine(Engine&&) noexcept = default;
 Engine& Engine::operator=(Engine&&) noexcept = default;
 Engine::~Engine() = default;
@@ -278,13 +303,4 @@ const char* Engine::precision() const {
   }
   return "fp32";
 }
-std::span<const ActivationRange> Engine::activation_ranges() const {
-  if (!impl_->calibration) return {};
-  return impl_->calibration->ranges();
-}
-std::span<const QuantisedConv> Engine::quantised_convs() const {
-  if (!impl_->calibration) return {};
-  return impl_->calibration->quantised_convs();
-}
-
 }  // namespace panonav

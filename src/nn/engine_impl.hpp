@@ -16,6 +16,7 @@
 #include "fft/rfft2.hpp"
 #include "kernels/f32_pointwise.hpp"
 #include "kernels/s8_pointwise.hpp"
+#include "nn/calibration.hpp"
 #include "nn/calibration_observer.hpp"
 #include "nn/conv_runner.hpp"
 #include "nn/fredsnet_builder.hpp"
@@ -48,9 +49,9 @@ struct FrameInput {
 
 // One operator's execution: bound once at creation to its kind and operand precision
 // (nn::bind_op_fns), so run() neither switches on the kind nor tests precisions.
-using OpFn = void (*)(Engine::Impl& m, const nn::Op& op, const FrameInput& in);
+using OpFn = void (*)(nn::EngineState& m, const nn::Op& op, const FrameInput& in);
 
-struct Engine::Impl {
+struct nn::EngineState {
   FredsnetConfig config;
   EngineOptions options;
   nn::Graph graph;
@@ -138,7 +139,7 @@ struct Engine::Impl {
 namespace nn {
 
 // Chooses every operator's OpFn from the (kind, precision) table, once.
-Status bind_op_fns(Engine::Impl& m);
+Status bind_op_fns(nn::EngineState& m);
 
 }  // namespace nn
 }  // namespace panonav

@@ -11,7 +11,7 @@
 namespace panonav::nn {
 namespace {
 
-using Impl = Engine::Impl;
+using Impl = nn::EngineState;
 
 // fp32 operators.
 
@@ -232,7 +232,7 @@ constexpr std::array<KernelEntry, kKinds> kKernels = {{
 
 }  // namespace
 
-Status bind_op_fns(Engine::Impl& m) {
+Status bind_op_fns(nn::EngineState& m) {
   m.f32pw.normalize = kernels::f32_normalize_rgb__scalar;
   m.f32pw.maxpool = kernels::f32_maxpool3x3s2p1__scalar;
   m.f32pw.resize = kernels::f32_resize_bilinear__scalar;

@@ -22,7 +22,8 @@ endif()
 
 panonav_add_component(vision rgb_image.cpp resize_taps.cpp resize.cpp colormap.cpp
                       yuv_to_rgb.cpp row_resize.cpp fisheye_calibration.cpp fisheye_remap.cpp
-                      preprocessor.cpp ${panonav_vision_simd} ${panonav_vision_jpeg})
+                      preprocessor.cpp preprocess_api.cpp ${panonav_vision_simd}
+                      ${panonav_vision_jpeg})
 # No multiply-add contraction: GCC fuses a * b + c into an FMA wherever the target has one
 # (aarch64 always), differently per loop shape, so the resize's float results would depend on
 # the ISA and on how a loop was written. Off, every variant rounds each product and sum alike.

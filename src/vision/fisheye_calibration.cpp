@@ -10,7 +10,7 @@
 
 #include "base/file_io.hpp"
 
-namespace panonav::vision {
+namespace panonav {
 namespace {
 
 enum class Kind { kInteger, kReal };
@@ -194,4 +194,4 @@ Result<FisheyeCalibration> load_fisheye_calibration(const std::string& path) {
   return parse_fisheye_calibration(std::string(bytes.begin(), bytes.end()), path);
 }
 
-}  // namespace panonav::vision
+}  // namespace panonav

@@ -22,37 +22,15 @@
 // file, line and key.
 #pragma once
 
-#include <string>
-#include <string_view>
-
-#include "panonav/status.hpp"
+#include "panonav/preprocess.hpp"
 
 namespace panonav::vision {
 
-struct FisheyeLens {
-  double center_x = 0.0;  // pixels
-  double center_y = 0.0;
-  double radius = 0.0;  // pixels at fov_deg / 2
-  double fov_deg = 0.0;
-};
-
-struct FisheyeCalibration {
-  int image_width = 0;
-  int image_height = 0;
-  FisheyeLens lens[2];
-  // Rotation of lens 1 relative to lens 0 turned by 180 degrees about the vertical axis.
-  double yaw_deg = 0.0;
-  double pitch_deg = 0.0;
-  double roll_deg = 0.0;
-};
-
-// Parses the text of a calibration file; `name` (a path) prefixes every error message.
-Result<FisheyeCalibration> parse_fisheye_calibration(std::string_view text, std::string_view name);
-
-// Reads and parses a calibration file (start-up only: it allocates).
-Result<FisheyeCalibration> load_fisheye_calibration(const std::string& path);
-
-// The checks parse applies, for calibrations built in code.
-Status validate_fisheye_calibration(const FisheyeCalibration& calibration);
+// The public types and functions (panonav/preprocess.hpp), under the vision code's names.
+using panonav::FisheyeCalibration;
+using panonav::FisheyeLens;
+using panonav::load_fisheye_calibration;
+using panonav::parse_fisheye_calibration;
+using panonav::validate_fisheye_calibration;
 
 }  // namespace panonav::vision

@@ -174,20 +174,6 @@ int dct_scale_denom(const PreprocessOptions& o) {
 
 }  // namespace
 
-const char* preprocess_filter_name(PreprocessFilter filter) {
-  switch (filter) {
-    case PreprocessFilter::kAuto:
-      return "auto";
-    case PreprocessFilter::kArea:
-      return "area";
-    case PreprocessFilter::kBilinear:
-      return "bilinear";
-    case PreprocessFilter::kBicubic:
-      return "bicubic";
-  }
-  return "unknown";
-}
-
 Result<Preprocessor> Preprocessor::create(const PreprocessOptions& options) {
   PANONAV_RETURN_IF_ERROR(validate(options));
   Preprocessor p;

@@ -16,6 +16,7 @@
 
 #include "base/aligned_buffer.hpp"
 #include "panonav/pixel_format.hpp"
+#include "panonav/preprocess.hpp"
 #include "panonav/status.hpp"
 #include "vision/fisheye_calibration.hpp"
 #include "vision/fisheye_remap.hpp"
@@ -27,43 +28,10 @@
 
 namespace panonav::vision {
 
-// kAuto picks per axis: area when that axis shrinks (every source pixel counts once, no
-// aliasing), bilinear when it grows or stays. kBicubic is Keys' cubic with a = -0.75, the
-// kernel of OpenCV's INTER_CUBIC and PyTorch's bicubic (see docs/CAMERA.md on what the FreDSNet
-// authors' resize really does).
-enum class PreprocessFilter : std::uint8_t { kAuto, kArea, kBilinear, kBicubic };
-
-const char* preprocess_filter_name(PreprocessFilter filter);
-
-struct PreprocessOptions {
-  PixelFormat format = PixelFormat::kYuyv;
-  int width = 0;  // the frame (for a dual-fisheye camera, the whole sensor image)
-  int height = 0;
-  // Bytes between rows of the first plane (NV12's chroma plane uses the same stride and starts
-  // right after height rows); 0 means the minimum: width * 3 (RGB24), width * 2 (YUYV), width
-  // (NV12). Ignored for MJPEG.
-  std::size_t row_stride = 0;
-  YuvRange yuv_range = YuvRange::kLimited;  // YUYV and NV12 only
-  int target_width = 512;
-  int target_height = 256;
-  PreprocessFilter filter = PreprocessFilter::kAuto;
-  // Dual-fisheye input: remap to an equirectangular panorama of equirect_width x
-  // equirect_width / 2 before resizing. 0: twice the target width, at most the frame width
-  // (the remap samples bilinearly, so it oversamples by 2 and leaves the area filter the rest).
-  std::optional<FisheyeCalibration> fisheye;
-  int equirect_width = 0;
-  bool allow_progressive_jpeg = false;  // see MjpegDecoderOptions
-  // MJPEG only, not with fisheye: let libjpeg decode at 1/2, 1/4 or 1/8 size (the smallest
-  // that still has at least the target's width and height) before the resize. About a quarter
-  // faster for 1920x960 -> 512x256 (entropy decoding, which it cannot skip, dominates); the
-  // scaled IDCT is a low-pass filter of its own, so the result is close to, but not the same
-  // as, the full decode's (docs/CAMERA.md).
-  bool mjpeg_dct_downscale = false;
-  // The instruction set of the conversion and resize loops, so that a caller with an ISA of its
-  // own (the engine's --isa) can use it here too; unset: kernels::selected_isa_or_scalar()
-  // (PANONAV_ISA, else the best this CPU runs). Every choice gives the same bytes.
-  std::optional<kernels::Isa> isa;
-};
+// The options of the public API (panonav/preprocess.hpp), under the vision code's names.
+using panonav::preprocess_filter_name;
+using panonav::PreprocessFilter;
+using panonav::PreprocessOptions;
 
 class Preprocessor {
  public:

@@ -1,10 +1,19 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <cstdlib>
+#include <cstring>
 #include <string>
-#include <utility>
 
-#include "vision/image.hpp"
+#include "panonav/image.hpp"
 
-namespace panonav::vision {
+namespace panonav {
+
+namespace {
+constexpr std::size_t kImageAlign = 64;  // a cache line, and the widest vector loads
+}
+
+void RgbImage::Free::operator()(std::uint8_t* p) const noexcept {
+  std::free(p);
+}
 
 Result<RgbImage> RgbImage::create(int width, int height) {
   if (width <= 0 || height <= 0) {
@@ -16,15 +25,19 @@ Result<RgbImage> RgbImage::create(int width, int height) {
     return resource_exhausted("RgbImage: " + std::to_string(width) + "x" + std::to_string(height) +
                               " exceeds the limit of " + std::to_string(kMaxPixels) + " pixels");
   }
-  RgbImage image;
-  image.buffer_ = AlignedBuffer(pixels * kRgbChannels);
-  if (image.buffer_.failed()) {
+  const std::size_t bytes = pixels * kRgbChannels;
+  const std::size_t rounded = (bytes + kImageAlign - 1) / kImageAlign * kImageAlign;
+  auto* p = static_cast<std::uint8_t*>(std::aligned_alloc(kImageAlign, rounded));
+  if (p == nullptr) {
     return resource_exhausted("RgbImage: out of memory for " + std::to_string(width) + "x" +
                               std::to_string(height));
   }
+  std::memset(p, 0, rounded);
+  RgbImage image;
+  image.pixels_.reset(p);
   image.width_ = width;
   image.height_ = height;
   return image;
 }
 
-}  // namespace panonav::vision
+}  // namespace panonav

@@ -22,10 +22,11 @@
 #include <cstdint>
 
 #include "kernels/dispatch.hpp"
+#include "panonav/preprocess.hpp"
 
 namespace panonav::vision {
 
-enum class YuvRange : std::uint8_t { kLimited, kFull };
+using panonav::YuvRange;  // panonav/preprocess.hpp
 
 const char* yuv_range_name(YuvRange range);
 

@@ -177,7 +177,7 @@ Engine::Plan plan_of(const std::string& path, int threads, const std::string& is
   if (!model) return {};
   EngineOptions o;
   o.threads = threads;
-  o.isa = isa;
+  if (!isa.empty()) o.isa = *parse_isa(isa);
   auto p = Engine::plan(model->config(), o);
   EXPECT_TRUE(p.is_ok()) << p.status().to_string();
   return p ? *p : Engine::Plan{};

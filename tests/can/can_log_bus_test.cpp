@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "can/can_log_bus.hpp"
-#include "can/can_scan_sender.hpp"
 #include "can/mock_can_bus.hpp"
+#include "panonav/can_scan_sender.hpp"
 
 namespace {
 
@@ -93,7 +93,7 @@ TEST(CanLogBus, WriteThenReadBack) {
   while (true) {
     auto f = r->receive(std::chrono::milliseconds(0));
     if (!f.is_ok()) {
-      EXPECT_EQ(f.status().code(), panonav::StatusCode::kNotFound);
+      EXPECT_EQ(f.status().code(), panonav::StatusCode::kEndOfStream);
       break;
     }
     frames.push_back(*f);

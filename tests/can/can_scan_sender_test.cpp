@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "can/can_scan_sender.hpp"
 #include "can/mock_can_bus.hpp"
+#include "panonav/can_scan_sender.hpp"
 
 extern "C" {
 #include "motor_guard.h"

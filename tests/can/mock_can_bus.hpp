@@ -18,7 +18,7 @@ class MockCanBus : public panonav::CanBus {
   }
   void end_of_scan() override { ++scans_ended; }
   panonav::Result<panonav::CanFrame> receive(std::chrono::milliseconds) override {
-    if (incoming.empty()) return panonav::not_found("mock bus: nothing to receive");
+    if (incoming.empty()) return panonav::deadline_exceeded("mock bus: nothing to receive");
     panonav::CanFrame f = incoming.front();
     incoming.pop_front();
     return f;

@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "can/can_log_bus.hpp"
-#include "can/can_scan_sender.hpp"
 #include "can/socketcan_bus.hpp"
+#include "panonav/can_scan_sender.hpp"
 
 extern "C" {
 #include "scan_assembler.h"

@@ -83,7 +83,7 @@ realtime: {mlockall: true, sched_fifo_priority: 50, cpu_affinity: [1, 3]}
   EXPECT_FALSE(c->camera.realtime_pacing);
   EXPECT_EQ(c->camera.filter, vision::PreprocessFilter::kBicubic);
   EXPECT_EQ(c->model.precision, "int8");
-  EXPECT_EQ(c->model.isa, "scalar");
+  EXPECT_EQ(c->model.isa, panonav::Isa::kScalar);
   const nav::FreeSpaceOptions& o = c->free_space;
   EXPECT_FLOAT_EQ(o.mount_height_m, 0.42f);
   EXPECT_NEAR(o.yaw_rad, std::numbers::pi / 2, 1e-6);  // degrees in the file, radians inside

@@ -72,7 +72,7 @@ class FaultyDecodingBus : public panonav::CanBus {
     return panonav::Status::ok();
   }
   panonav::Result<panonav::CanFrame> receive(std::chrono::milliseconds) override {
-    return panonav::not_found("test bus: nothing");
+    return panonav::deadline_exceeded("test bus: nothing");
   }
 
   std::atomic<bool> faults_on{true};

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "can/can_scan_sender.hpp"
 #include "panonav/can_bus.hpp"
+#include "panonav/can_scan_sender.hpp"
 #include "scan_assembler.h"
 
 namespace panonav_test {
@@ -28,7 +28,7 @@ class RecordingCanBus : public panonav::CanBus {
     return panonav::Status::ok();
   }
   panonav::Result<panonav::CanFrame> receive(std::chrono::milliseconds) override {
-    return panonav::not_found("test bus: nothing");
+    return panonav::deadline_exceeded("test bus: nothing");
   }
   bool faulted() const override { return bus_off.load(); }
 
@@ -54,7 +54,7 @@ class CountingCanBus : public panonav::CanBus {
     return panonav::Status::ok();
   }
   panonav::Result<panonav::CanFrame> receive(std::chrono::milliseconds) override {
-    return panonav::not_found("test bus: nothing");
+    return panonav::deadline_exceeded("test bus: nothing");
   }
   std::atomic<std::uint64_t> sent{0};
   std::atomic<std::uint32_t> last_id{0};

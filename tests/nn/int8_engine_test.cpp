@@ -26,6 +26,7 @@
 #include "common/alloc_counter.hpp"
 #include "eval/scene_folder.hpp"
 #include "eval/scene_images.hpp"
+#include "nn/calibration.hpp"
 #include "panonav/engine.hpp"
 #include "panonav/model.hpp"
 
@@ -223,9 +224,7 @@ TEST(Int8Engine, CalibrationGraphMatchesFp32Graph) {
   auto model = Model::load(kFp32);
   ASSERT_TRUE(model.is_ok());
   auto fused = Engine::create(*model);
-  EngineOptions opt;
-  opt.calibrate = true;
-  auto calib = Engine::create(*model, opt);
+  auto calib = nn::create_calibration_engine(*model);
   ASSERT_TRUE(fused.is_ok() && calib.is_ok()) << calib.status().to_string();
   EXPECT_STREQ(calib->precision(), "fp32-calibration");
   const FredsnetConfig& cfg = model->config();
@@ -244,13 +243,13 @@ TEST(Int8Engine, CalibrationGraphMatchesFp32Graph) {
     EXPECT_GE(static_cast<double>(agree) / static_cast<double>(a.labels.size()), 0.999);
   }
   // One range per int8 tensor, each over the frames run; the input's covers normalised RGB.
-  ASSERT_FALSE(calib->activation_ranges().empty());
-  const ActivationRange& in = calib->activation_ranges().front();
+  ASSERT_FALSE(nn::activation_ranges(*calib).empty());
+  const ActivationRange& in = nn::activation_ranges(*calib).front();
   EXPECT_EQ(in.name, "input");
   EXPECT_EQ(in.frames, 2u);
   EXPECT_LT(in.min, 0.0);
   EXPECT_GT(in.max, 1.0);
-  EXPECT_FALSE(calib->quantised_convs().empty());
+  EXPECT_FALSE(nn::quantised_convs(*calib).empty());
 }
 
 // engine.hpp's promise holds from the first frame, for every precision: whatever run() needs
@@ -263,8 +262,8 @@ TEST(Int8Engine, FirstRunAllocatesNothing) {
       ASSERT_TRUE(model.is_ok()) << *path;
       EngineOptions opt;
       opt.threads = 2;
-      opt.calibrate = calibrate;
-      auto engine = Engine::create(*model, opt);
+      auto engine =
+          calibrate ? nn::create_calibration_engine(*model, opt) : Engine::create(*model, opt);
       ASSERT_TRUE(engine.is_ok()) << engine.status().to_string();
       const FredsnetConfig& cfg = model->config();
       const auto inputs = any_inputs(cfg.input_w, cfg.input_h, 1);

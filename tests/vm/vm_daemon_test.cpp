@@ -16,7 +16,7 @@
 #include <sstream>
 #include <thread>
 
-#include "can/can_scan_sender.hpp"
+#include "panonav/can_scan_sender.hpp"
 #include "vm/vm_support.hpp"
 
 extern "C" {

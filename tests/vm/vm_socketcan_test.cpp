@@ -13,8 +13,8 @@
 #include <regex>
 #include <thread>
 
-#include "can/can_scan_sender.hpp"
 #include "can/socketcan_bus.hpp"
+#include "panonav/can_scan_sender.hpp"
 #include "vm/vm_support.hpp"
 
 extern "C" {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Sends SectorScans and heartbeats over a CanBus in protocol v1 (firmware_if/panonav_can.h).
+// Sends SectorScans and heartbeats over a CanBus in protocol v1 (docs/PROTOCOL.md; the C side is
+// panonav_can.h of panonav::firmware_if, which a consumer of panonav::panonav gets with it).
 // All frames live in the sender, sized at construction: sending allocates nothing.
 #pragma once
 
