@@ -3,6 +3,9 @@
 # with nothing on the include path but what an installed package has (include/ and the
 # protocol's headers), so that no header leans on an internal one or on an include before it.
 panonav_add_test(public_api_test public_api_test.cpp)
+if(PANONAV_WITH_IMAGE_IO)
+  target_compile_definitions(public_api_test PRIVATE PANONAV_TEST_IMAGE_IO)
+endif()
 
 file(GLOB panonav_public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include
      ${PROJECT_SOURCE_DIR}/include/panonav/*.hpp)

@@ -31,6 +31,7 @@ std::string temp_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("panonav_api_test_" + name)).string();
 }
 
+#if defined(PANONAV_TEST_IMAGE_IO)
 TEST(PublicApi, ReplayCameraDeliversEverySampleFrameThenEndOfStream) {
   CameraOptions o;
   o.backend = CameraBackend::kReplay;
@@ -55,7 +56,15 @@ TEST(PublicApi, ReplayCameraDeliversEverySampleFrameThenEndOfStream) {
   EXPECT_EQ(frames, 8);
   EXPECT_EQ(s.code(), StatusCode::kEndOfStream) << s.to_string();
   EXPECT_TRUE(is_camera_end_of_stream(s));
+  auto image = read_image_file("/nonexistent/frame.png");
+  EXPECT_EQ(image.status().code(), StatusCode::kNotFound);
 }
+#else
+TEST(PublicApi, WithoutImageIoImagesAreUnsupported) {
+  EXPECT_FALSE(image_io_available());
+  EXPECT_EQ(read_image_file(kScenes + "/000000_rgb.png").status().code(), StatusCode::kUnsupported);
+}
+#endif
 
 TEST(PublicApi, MissingSourcesAreNamed) {
   CameraOptions o;
@@ -71,8 +80,6 @@ TEST(PublicApi, MissingSourcesAreNamed) {
   const Status vs = v.is_ok() ? (*v)->start() : v.status();
   EXPECT_EQ(vs.code(), StatusCode::kNotFound) << vs.to_string();
   EXPECT_NE(vs.message().find(o.device), std::string::npos) << vs.message();
-  auto image = read_image_file("/nonexistent/frame.png");
-  EXPECT_EQ(image.status().code(), StatusCode::kNotFound);
 }
 
 TEST(PublicApi, ScansSentToACanLogReadBackFrameForFrame) {
@@ -125,6 +132,7 @@ TEST(PublicApi, ScansSentToACanLogReadBackFrameForFrame) {
   std::filesystem::remove(path);
 }
 
+#if defined(PANONAV_TEST_IMAGE_IO)
 // The estimator alone, on exact maps, is within centimetres of the geometry's sectors
 // (docs/SECTORS.md: median 0.004 m over 60 held-out scenes).
 TEST(PublicApi, FreeSpaceOnExactMapsMatchesTheScenesSectors) {
@@ -164,6 +172,7 @@ TEST(PublicApi, FreeSpaceOnExactMapsMatchesTheScenesSectors) {
   std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
   EXPECT_LT(errors[errors.size() / 2], 0.03) << "median sector error";
 }
+#endif
 
 }  // namespace
 }  // namespace panonav
