@@ -91,7 +91,8 @@ class Model {
   static Result<Model> from_bytes(std::span<const std::byte> bytes, std::string source_name);
   // Error codes of both: NotFound (no such file, no configuration in the metadata, a missing
   // tensor), IoError (the file cannot be read), DataLoss (truncated or inconsistent file),
-  // Unsupported (a dtype other than F32, an unknown dtype, config version or precision),
+  // Unsupported (a dtype the configuration does not allow, an unknown dtype, config version or
+  // precision),
   // InvalidArgument (a configuration rule broken, an unexpected tensor, a wrong shape).
 
   Model(Model&&) noexcept;
@@ -108,9 +109,11 @@ class Model {
   // configuration, "panonav.provenance" where the weights came from (docs/MODEL_FORMAT.md).
   const std::string* metadata(std::string_view key) const;
 
-  struct Impl;
-
  private:
+  struct Impl;
+  // The checks of load() and from_bytes() on the file's bytes.
+  static Result<std::unique_ptr<Impl>> validate(std::span<const std::byte> bytes,
+                                                std::string source);
   // A moved-from Model may only be assigned to or destroyed.
   explicit Model(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

@@ -157,8 +157,10 @@ Status check_values(const TensorInfo& t, const std::string& src) {
   return Status::ok();
 }
 
-Result<std::unique_ptr<Model::Impl>> validate(std::span<const std::byte> bytes,
-                                              std::string source) {
+}  // namespace
+
+Result<std::unique_ptr<Model::Impl>> Model::validate(std::span<const std::byte> bytes,
+                                                     std::string source) {
   PANONAV_ASSIGN_OR_RETURN(SafetensorsFile file, parse_safetensors(bytes, source));
   PANONAV_ASSIGN_OR_RETURN(FredsnetConfig config, read_config(file, source));
   const std::vector<TensorSpec> specs = expected_tensors(config);
@@ -173,8 +175,6 @@ Result<std::unique_ptr<Model::Impl>> validate(std::span<const std::byte> bytes,
   impl->metadata = std::move(file.metadata);
   return impl;
 }
-
-}  // namespace
 
 Result<Model> Model::load(const std::string& path) {
   PANONAV_ASSIGN_OR_RETURN(FileMapping mapping, FileMapping::open(path));
