@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # The daemon on the shipped sample frames, on any machine: no camera, no CAN interface.
-# From the repository root:  build/panonav run --config config/replay.yaml
+# From the repository root:  build/bin/panonav run --config config/replay.yaml
 # Frames come from data/scenes (looped at 10 FPS), CAN frames go to out/run/can.log in
 # candump -L format (`log2asc`, `canplayer` read it); a stats line every second. Stop with
 # Ctrl-C: the STOP scan is the log's last frame. Paths are relative to the working directory.

@@ -8,5 +8,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DPANONAV_BUILD_CLI=ON
 cmake --build build -j"$(nproc)" --target panonav_cli
-build/panonav replay --model "${PANONAV_MODEL:-models/room-lite-int8.safetensors}" \
+build/bin/panonav replay --model "${PANONAV_MODEL:-models/room-lite-int8.safetensors}" \
   --frames "${PANONAV_FRAMES:-data/scenes}" --out out/replay --threads "$(nproc)"

@@ -19,5 +19,10 @@ set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
 find_program(PANONAV_QEMU_AARCH64 qemu-aarch64)
 if(PANONAV_QEMU_AARCH64)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${PANONAV_QEMU_AARCH64} -L /usr/aarch64-linux-gnu)
+  # -L: the cross toolchain's loader. LD_LIBRARY_PATH: its libc too, which the loader would
+  # otherwise take from /lib/aarch64-linux-gnu where Debian's libc6:arm64 is installed
+  # (scripts/install-deps.sh --arm64-packages): that mismatched pair hangs in the first
+  # pthread_create.
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${PANONAV_QEMU_AARCH64} -L /usr/aarch64-linux-gnu
+      -E LD_LIBRARY_PATH=/usr/aarch64-linux-gnu/lib)
 endif()

@@ -194,7 +194,7 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--frames", type=int, default=3)
     ap.add_argument("--precision", default="fp32", choices=("fp32", "int8", "both"))
-    ap.add_argument("--panonav", default=os.path.join(REPO, "build", "panonav"))
+    ap.add_argument("--panonav", default=os.path.join(REPO, "build", "bin", "panonav"))
     ap.add_argument("--model", help="an existing fp32 model file of the configuration")
     ap.add_argument("--int8-model", help="an existing int8 model file (skips calibration)")
     ap.add_argument("--calib", help="scenegen folder to calibrate the int8 file on "

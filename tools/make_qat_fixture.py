@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Writes tests/fixtures/qat/: what tools/tests/test_qat.py holds the QAT simulation to.
 
-    make_qat_fixture.py RANGES.json SCENE_RGB.png [--panonav build/panonav]
+    make_qat_fixture.py RANGES.json SCENE_RGB.png [--panonav build/bin/panonav]
 
 - convs.json: the `convs` list of a `panonav calibrate` document of the lite architecture
   (which fp32 tensors make each int8 conv; it depends on the architecture, not the weights);
@@ -34,7 +34,7 @@ def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     p.add_argument("ranges")
     p.add_argument("rgb")
-    p.add_argument("--panonav", default=os.path.join(REPO, "build", "panonav"))
+    p.add_argument("--panonav", default=os.path.join(REPO, "build", "bin", "panonav"))
     args = p.parse_args(argv)
     os.makedirs(OUT, exist_ok=True)
     with open(args.ranges) as f:

@@ -3,7 +3,7 @@
 """Post-training int8 quantisation of a FreDSNet weight file (docs/QUANTISATION.md).
 
     /usr/bin/python3 tools/quantize.py MODEL.safetensors --calib DIR --out MODEL_INT8.safetensors
-        [--limit N] [--range minmax|mean] [--panonav build/panonav] [--ranges RANGES.json]
+        [--limit N] [--range minmax|mean] [--panonav build/bin/panonav] [--ranges RANGES.json]
         [--qat-steps N [--qat-data DIR] [--qat-lr LR] [--qat-batch B]
          [--qat-select DIR] [--qat-select-every K] [--qat-fp32-out FP32.safetensors]
          [--qat-float-requant]]
@@ -309,7 +309,7 @@ def main(argv=None):
     ap.add_argument("--range", choices=("minmax", "mean", "p999", "p9999"), default="minmax")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--panonav", default=os.path.join(
-        os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "panonav"))
+        os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "build", "bin", "panonav"))
     ap.add_argument("--ranges", help="use this `panonav calibrate` output instead of running it")
     ap.add_argument("--depth-head", choices=("int8", "float"), default="float",
                     help="float: the depth head's full-resolution sum and output conv in fp32")

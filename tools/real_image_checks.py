@@ -154,7 +154,7 @@ def main(argv=None):
     p.add_argument("model")
     here = os.path.dirname(os.path.abspath(__file__))
     p.add_argument("--images", default=os.path.join(here, "..", "..", "shared", "data", "real360"))
-    p.add_argument("--panonav", default=os.path.join(here, "..", "build", "panonav"))
+    p.add_argument("--panonav", default=os.path.join(here, "..", "build", "bin", "panonav"))
     p.add_argument("--json", help="write the per-image and summary figures here")
     p.add_argument("--overlays", help="folder for per-image label and depth overlays")
     p.add_argument("--label", default="", help="text for the overlays' captions")

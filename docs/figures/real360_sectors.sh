@@ -18,7 +18,7 @@ for f in "$src"/*.png "$src"/*.jpg; do
     captured_*) printf 'mount_height = 1.3\nself_mask_depression_deg = 70\n' > "$tmp/$n.conf" ;;
     *) printf 'mount_height = 1.6\n' > "$tmp/$n.conf" ;;
   esac
-  build/panonav infer models/demo-lite-int8.safetensors "$f" --out "$tmp/$n" --threads 2 > /dev/null
-  build/panonav sectors "$tmp/$n/depth.npy" "$tmp/$n/labels.png" --config "$tmp/$n.conf" \
+  build/bin/panonav infer models/demo-lite-int8.safetensors "$f" --out "$tmp/$n" --threads 2 > /dev/null
+  build/bin/panonav sectors "$tmp/$n/depth.npy" "$tmp/$n/labels.png" --config "$tmp/$n.conf" \
     --json > "$out/$n.after.json"
 done

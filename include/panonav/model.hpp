@@ -25,11 +25,21 @@ struct ActivationQuant {
   float scale = 1.0f;
   int zero_point = 0;
 };
+// How the spectral (FFT) operators of an int8 file run: "float" (float islands) or "int".
+enum class SpectralPrecision : std::uint8_t { kFloat, kInt };
+// The depth head of an int8 file: "int8", or "float": its full-resolution sum and output
+// convolution in fp32 (its mediators stay int8; the output conv's int8 weights are dequantised).
+enum class DepthHeadPrecision : std::uint8_t { kInt8, kFloat };
+// The precision of the stored weights: "fp32" or "int8".
+enum class Precision : std::uint8_t { kFp32, kInt8 };
+// The spellings of the configuration document (docs/MODEL_FORMAT.md).
+const char* precision_name(Precision precision);
+const char* precision_name(SpectralPrecision precision);
+const char* precision_name(DepthHeadPrecision precision);
+
 struct QuantisationConfig {
-  std::string spectral = "float";  // "float" (float island) or "int"
-  // "int8", or "float": the depth head's full-resolution sum and output convolution in fp32
-  // (its mediators stay int8; the output conv's int8-stored weights are dequantised).
-  std::string depth_head = "int8";
+  SpectralPrecision spectral = SpectralPrecision::kFloat;
+  DepthHeadPrecision depth_head = DepthHeadPrecision::kInt8;
   std::vector<ActivationQuant> activations;  // in document order, names unique
   const ActivationQuant* find(std::string_view name) const {
     for (const ActivationQuant& a : activations) {
@@ -54,10 +64,10 @@ struct FredsnetConfig {
   std::array<float, 3> mean = {0.485f, 0.456f, 0.406f};
   std::array<float, 3> std = {0.229f, 0.224f, 0.225f};
   std::vector<std::string> class_names;  // num_classes entries
-  std::string precision = "fp32";        // "fp32" or "int8"
-  QuantisationConfig quantisation;       // int8 only
+  Precision precision = Precision::kFp32;
+  QuantisationConfig quantisation;  // int8 only
 
-  bool is_int8() const { return precision == "int8"; }
+  bool is_int8() const { return precision == Precision::kInt8; }
 
   int expansion() const { return backbone == Backbone::kResNet50 ? 4 : 1; }
   int feature_width(int i) const { return stage_planes[static_cast<std::size_t>(i)] * expansion(); }

@@ -68,7 +68,7 @@ set_property(SOURCE cmd_version.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   PANONAV_FEATURE_LIBCAMERA=${panonav_feature_libcamera}
   PANONAV_FEATURE_SYSTEMD=${panonav_feature_systemd})
 set_target_properties(panonav_cli PROPERTIES OUTPUT_NAME panonav
-                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_include_directories(panonav_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/platform)
 # Where the installed data lies relative to the installed program (bin/ -> share/panonav), so
 # that the program finds its model and sample frames wherever the tree was installed and

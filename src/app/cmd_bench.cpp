@@ -123,7 +123,7 @@ int cmd_bench(const Args& args) {
         "\"frames\": %d, \"isa\": \"%s\", \"precision\": \"%s\", ",
         median, sorted.front(), sorted.back(), gmac, gmacs, mem.arena_bytes,
         mem.arena_lower_bound_bytes, mem.weight_bytes, engine->threads(), *frames,
-        engine->isa_name(), cfg.precision.c_str());
+        engine->isa_name(), precision_name(cfg.precision));
     std::printf("\"s8conv_gmac_per_frame\": %.4f, ", s8_gmac);
     if (peak > 0) {
       std::printf("\"peak_gmac_per_s\": %.2f, \"peak_isa\": \"%s\", \"percent_of_peak\": %.1f, ",
@@ -145,7 +145,7 @@ int cmd_bench(const Args& args) {
   }
 
   std::printf("model        %s (%dx%d, %s)\n", args.positional()[0].c_str(), cfg.input_w,
-              cfg.input_h, cfg.precision.c_str());
+              cfg.input_h, precision_name(cfg.precision));
   std::printf("engine       %d thread(s), %s kernels\n", engine->threads(), engine->isa_name());
   std::printf("time         %.2f ms/frame median of %d (min %.2f, max %.2f)\n", median, *frames,
               sorted.front(), sorted.back());

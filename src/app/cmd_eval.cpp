@@ -225,8 +225,8 @@ void print_json(const Run& r, const std::string& model_path, const std::string& 
   const auto frames = static_cast<double>(m.frames);
   std::printf("{\"model\": %s, \"scenes\": %s, \"precision\": %s, \"isa\": %s, \"threads\": %d, ",
               json_quote(model_path).c_str(), json_quote(dir).c_str(),
-              json_quote(cfg.precision).c_str(), json_quote(engine.isa_name()).c_str(),
-              engine.threads());
+              json_quote(precision_name(cfg.precision)).c_str(),
+              json_quote(engine.isa_name()).c_str(), engine.threads());
   std::printf("\"truth\": %s, ",
               truth == Truth::kNone ? "null" : json_quote(truth_name(truth)).c_str());
   std::printf("\"frames\": %llu, \"ms_per_frame\": %s, \"depth_pixels\": %llu, ",
@@ -279,8 +279,8 @@ std::string cell(double v) {
 void print_table(const Run& r, const std::string& model_path, const std::string& dir,
                  const FredsnetConfig& cfg, const Engine& engine, Truth truth) {
   const eval::MetricsResult& m = r.metrics;
-  std::printf("model      %s (%s, %dx%d)\n", model_path.c_str(), cfg.precision.c_str(), cfg.input_w,
-              cfg.input_h);
+  std::printf("model      %s (%s, %dx%d)\n", model_path.c_str(), precision_name(cfg.precision),
+              cfg.input_w, cfg.input_h);
   std::printf("scenes     %llu from %s\n", static_cast<unsigned long long>(m.frames), dir.c_str());
   if (truth != Truth::kNone) {
     std::printf("truth      each scene's exact %s in place of the model's (--truth %s)\n",

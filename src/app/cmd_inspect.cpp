@@ -107,10 +107,10 @@ void print_text(const Report& r, const FredsnetConfig& c) {
   std::printf("model           %s\n", r.path.c_str());
   std::printf("file            %ju bytes, %zu tensors, %llu parameters\n", r.file_bytes, r.tensors,
               static_cast<unsigned long long>(r.parameters));
-  std::printf("precision       %s\n", c.precision.c_str());
+  std::printf("precision       %s\n", precision_name(c.precision));
   if (c.is_int8()) {
     std::printf("quantisation    spectral %s, depth_head %s, %zu activation entries\n",
-                c.quantisation.spectral.c_str(), c.quantisation.depth_head.c_str(),
+                precision_name(c.quantisation.spectral), precision_name(c.quantisation.depth_head),
                 c.quantisation.activations.size());
   }
   std::printf("backbone        %s\n", backbone_name(c.backbone));
@@ -147,11 +147,13 @@ void print_json(const Report& r, const FredsnetConfig& c) {
   std::printf("{\"file\": %s, \"file_bytes\": %ju, \"tensors\": %zu, \"parameters\": %llu, ",
               json_quote(r.path).c_str(), r.file_bytes, r.tensors,
               static_cast<unsigned long long>(r.parameters));
-  std::printf("\"precision\": %s, \"quantisation\": ", json_quote(c.precision).c_str());
+  std::printf("\"precision\": %s, \"quantisation\": ",
+              json_quote(precision_name(c.precision)).c_str());
   if (c.is_int8()) {
     std::printf("{\"spectral\": %s, \"depth_head\": %s, \"activations\": %zu}, ",
-                json_quote(c.quantisation.spectral).c_str(),
-                json_quote(c.quantisation.depth_head).c_str(), c.quantisation.activations.size());
+                json_quote(precision_name(c.quantisation.spectral)).c_str(),
+                json_quote(precision_name(c.quantisation.depth_head)).c_str(),
+                c.quantisation.activations.size());
   } else {
     std::printf("null, ");
   }

@@ -65,8 +65,9 @@ std::string sender_of(pid_t pid) {
 
 Status check_precision(const DaemonConfig& c, const Model& model) {
   if (model.config().precision != c.model.precision) {
-    return invalid_argument("model.precision: the configuration says " + c.model.precision +
-                            " but " + c.model.path + " holds " + model.config().precision +
+    return invalid_argument("model.precision: the configuration says " +
+                            std::string(precision_name(c.model.precision)) + " but " +
+                            c.model.path + " holds " + precision_name(model.config().precision) +
                             " weights");
   }
   return Status::ok();

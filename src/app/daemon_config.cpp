@@ -197,9 +197,9 @@ Status parse_model(const Section& s, ModelConfig& m) {
   PANONAV_RETURN_IF_ERROR(s.check_keys({"path", "threads", "precision", "isa"}));
   PANONAV_RETURN_IF_ERROR(s.text("path", false, &m.path));
   PANONAV_RETURN_IF_ERROR(s.integer("threads", 1, 256, &m.threads));
-  int precision = m.precision == "int8" ? 1 : 0;
+  int precision = m.precision == Precision::kInt8 ? 1 : 0;
   PANONAV_RETURN_IF_ERROR(s.choice("precision", {"fp32", "int8"}, &precision));
-  m.precision = precision == 1 ? "int8" : "fp32";
+  m.precision = precision == 1 ? Precision::kInt8 : Precision::kFp32;
   int isa = m.isa ? static_cast<int>(*m.isa) + 1 : 0;
   PANONAV_RETURN_IF_ERROR(s.choice("isa", {"", "scalar", "avx2", "avx512", "neon"}, &isa));
   // The choices after "" are the Isa values in their declaration order (panonav/isa.hpp).

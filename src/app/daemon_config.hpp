@@ -19,6 +19,7 @@
 #include "panonav/cameras.hpp"
 #include "panonav/can_buses.hpp"
 #include "panonav/isa.hpp"
+#include "panonav/model.hpp"
 #include "panonav/pixel_format.hpp"
 #include "panonav/status.hpp"
 #include "vision/preprocessor.hpp"
@@ -34,9 +35,9 @@ struct CameraConfig : CameraOptions {
 
 struct ModelConfig {
   std::string path = "models/room-lite.safetensors";
-  int threads = 2;                 // engine threads, including the inference thread itself
-  std::string precision = "fp32";  // must be what the weight file holds
-  std::optional<Isa> isa;          // unset: PANONAV_ISA, else the best this CPU runs
+  int threads = 2;                         // engine threads, including the inference thread itself
+  Precision precision = Precision::kFp32;  // must be what the weight file holds
+  std::optional<Isa> isa;                  // unset: PANONAV_ISA, else the best this CPU runs
 };
 
 using CanBackend = CanBusBackend;  // panonav/can_buses.hpp

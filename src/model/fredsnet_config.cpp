@@ -159,12 +159,12 @@ Result<QuantisationConfig> parse_quantisation(const json::Value& q) {
   if (!spectral.is_string() || (spectral.text() != "float" && spectral.text() != "int")) {
     return ConfigReader::bad("quantisation.spectral", "\"float\" or \"int\"", spectral);
   }
-  out.spectral = spectral.text();
+  out.spectral = spectral.text() == "int" ? SpectralPrecision::kInt : SpectralPrecision::kFloat;
   if (const json::Value* dh = q.find("depth_head")) {  // optional, default "int8"
     if (!dh->is_string() || (dh->text() != "int8" && dh->text() != "float")) {
       return ConfigReader::bad("quantisation.depth_head", "\"int8\" or \"float\"", *dh);
     }
-    out.depth_head = dh->text();
+    out.depth_head = dh->text() == "float" ? DepthHeadPrecision::kFloat : DepthHeadPrecision::kInt8;
   }
   const json::Value& acts = *q.find("activations");
   if (!acts.is_object()) return ConfigReader::bad("quantisation.activations", "an object", acts);
@@ -196,6 +196,16 @@ Result<QuantisationConfig> parse_quantisation(const json::Value& q) {
 
 }  // namespace
 
+const char* precision_name(Precision precision) {
+  return precision == Precision::kInt8 ? "int8" : "fp32";
+}
+const char* precision_name(SpectralPrecision precision) {
+  return precision == SpectralPrecision::kInt ? "int" : "float";
+}
+const char* precision_name(DepthHeadPrecision precision) {
+  return precision == DepthHeadPrecision::kFloat ? "float" : "int8";
+}
+
 Result<FredsnetConfig> parse_fredsnet_config(std::string_view text) {
   Result<json::Value> parsed = json::parse(text);
   if (!parsed.is_ok())
@@ -224,15 +234,16 @@ Result<FredsnetConfig> parse_fredsnet_config(std::string_view text) {
     return unsupported("config key 'version': this reader knows version " +
                        std::to_string(kVersion) + ", found " + version.text());
   }
-  PANONAV_ASSIGN_OR_RETURN(c.precision, r.string_value("precision", r.at("precision")));
-  if (c.precision != "fp32" && c.precision != "int8") {
+  PANONAV_ASSIGN_OR_RETURN(std::string precision, r.string_value("precision", r.at("precision")));
+  if (precision != "fp32" && precision != "int8") {
     return unsupported(
         "config key 'precision': expected \"fp32\" or \"int8\" (the precisions of "
         "stored weights this reader supports), found \"" +
-        c.precision + "\"");
+        precision + "\"");
   }
+  c.precision = precision == "int8" ? Precision::kInt8 : Precision::kFp32;
   const json::Value* quant = root.find("quantisation");
-  if (c.precision == "int8") {
+  if (c.is_int8()) {
     if (quant == nullptr) {
       return invalid_argument("config: precision \"int8\" needs the key 'quantisation'");
     }

@@ -160,7 +160,7 @@ std::string strip(const std::string& s, std::string_view tail) {
 
 // Spectral convolutions of a float island keep their fp32 tensors (and their BatchNorm).
 bool in_float_island(const std::string& name, const FredsnetConfig& config) {
-  return config.quantisation.spectral == "float" &&
+  return config.quantisation.spectral == SpectralPrecision::kFloat &&
          name.find(".conv_gg.midConv.") != std::string::npos;
 }
 

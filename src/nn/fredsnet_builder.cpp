@@ -7,8 +7,9 @@ namespace panonav::nn {
 
 Result<Graph> build_fredsnet(const FredsnetConfig& config, const Model* model, GraphMode mode) {
   if (config.is_int8()) {
-    if (config.quantisation.spectral != "float") {
-      return unsupported("quantisation.spectral \"" + config.quantisation.spectral +
+    if (config.quantisation.spectral != SpectralPrecision::kFloat) {
+      return unsupported(std::string("quantisation.spectral \"") +
+                         precision_name(config.quantisation.spectral) +
                          "\": this engine runs FastFC's spectral path as a float island only "
                          "(\"float\")");
     }

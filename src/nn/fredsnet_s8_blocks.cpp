@@ -291,7 +291,7 @@ Status DecomposedNet::mediators(const FredsnetHead& h, const TensorRef* const* i
 Result<TensorRef> DecomposedNet::head(const FredsnetHead& h, const TensorRef* const* inputs,
                                       int n) {
   const std::string p = h.prefix;
-  if (b_.int8() && h.depth && cfg_.quantisation.depth_head == "float") {
+  if (b_.int8() && h.depth && cfg_.quantisation.depth_head == DepthHeadPrecision::kFloat) {
     return float_depth_head(h, inputs, n);
   }
   Op op = GraphBuilder::make_op(OpKind::kResizeSum, p + ".sum", {}, {});

@@ -82,7 +82,7 @@ realtime: {mlockall: true, sched_fifo_priority: 50, cpu_affinity: [1, 3]}
   EXPECT_TRUE(c->camera.loop);
   EXPECT_FALSE(c->camera.realtime_pacing);
   EXPECT_EQ(c->camera.filter, vision::PreprocessFilter::kBicubic);
-  EXPECT_EQ(c->model.precision, "int8");
+  EXPECT_EQ(c->model.precision, panonav::Precision::kInt8);
   EXPECT_EQ(c->model.isa, panonav::Isa::kScalar);
   const nav::FreeSpaceOptions& o = c->free_space;
   EXPECT_FLOAT_EQ(o.mount_height_m, 0.42f);

@@ -34,7 +34,8 @@ void check_ranges(const DaemonConfig& c) {
   check(c.camera.fps > 0 && c.camera.fps <= 1000);
   check(!c.camera.device.empty() || c.camera.backend == panonav::app::CameraBackend::kLibcamera);
   check(!c.model.path.empty() && in(c.model.threads, 1, 256));
-  check(c.model.precision == "fp32" || c.model.precision == "int8");
+  check(c.model.precision == panonav::Precision::kFp32 ||
+        c.model.precision == panonav::Precision::kInt8);
   const auto& o = c.free_space;
   check(o.mount_height_m > 0 && o.mount_height_m <= 10);
   const float deg = 3.14159265358979f / 180.0f;

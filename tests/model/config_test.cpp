@@ -42,7 +42,7 @@ TEST(FredsnetConfig, ParsesThePublishedDocument) {
   EXPECT_EQ(c.class_names.front(), "<UNK>");
   EXPECT_EQ(c.class_names[9], "floor");
   EXPECT_EQ(c.class_names.back(), "window");
-  EXPECT_EQ(c.precision, "fp32");
+  EXPECT_EQ(c.precision, Precision::kFp32);
   EXPECT_EQ(c.feature_width(0), 256);
   EXPECT_EQ(c.feature_width(3), 2048);
 }

@@ -62,7 +62,7 @@ class ConfigJson {
                                                          : "resnet50";
     set("format", "\"panonav.fredsnet\"");
     set("version", "2");
-    set("precision", json_quote(c.precision));
+    set("precision", json_quote(precision_name(c.precision)));
     set("backbone", json_quote(bb));
     set("stem_width", std::to_string(c.stem_width));
     set("stage_planes", ints(c.stage_planes.begin(), c.stage_planes.end()));

@@ -8,7 +8,7 @@
 // model does not move these tolerances: demo-lite-fp32.safetensors is the demo model's first
 // trained weights (stage 1, step 2000; models/README.md), and demo-lite-int8.safetensors was
 // made from it by
-//   build/panonav calibrate demo-lite-fp32.safetensors /work/train/lo --limit 600 --out R.json
+//   build/bin/panonav calibrate demo-lite-fp32.safetensors /work/train/lo --limit 600 --out R.json
 //   /usr/bin/python3 tools/quantize.py demo-lite-fp32.safetensors --ranges R.json --range mean
 //       --depth-head float --out tests/fixtures/int8/demo-lite-int8.safetensors
 // (training-set scenes, seeds disjoint from data/scenes and the held-out set).
@@ -118,7 +118,7 @@ TEST(Int8Engine, LoadsAndReportsPrecision) {
   auto model = Model::load(kInt8);
   ASSERT_TRUE(model.is_ok()) << model.status().to_string();
   EXPECT_TRUE(model->config().is_int8());
-  EXPECT_EQ(model->config().quantisation.spectral, "float");
+  EXPECT_EQ(model->config().quantisation.spectral, SpectralPrecision::kFloat);
   auto engine = Engine::create(*model);
   ASSERT_TRUE(engine.is_ok()) << engine.status().to_string();
   EXPECT_STREQ(engine->precision(), "int8");
@@ -376,7 +376,7 @@ TEST(Int8Loader, RefusesBadQuantisationMetadata) {
         edit_header(file, esc("\"depth_head\": \"float\""), esc("\"depth_head\": \"int8\""));
     auto model = Model::from_bytes(all8, "all8.safetensors");
     ASSERT_TRUE(model.is_ok()) << model.status().to_string();
-    EXPECT_EQ(model->config().quantisation.depth_head, "int8");
+    EXPECT_EQ(model->config().quantisation.depth_head, DepthHeadPrecision::kInt8);
     auto engine = Engine::create(*model);
     ASSERT_TRUE(engine.is_ok()) << engine.status().to_string();
     e = load_error(

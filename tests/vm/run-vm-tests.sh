@@ -63,7 +63,7 @@ fi
 for t in "${tests[@]/#/vm/}" "${unit_tests[@]}"; do
   [ -x "$build/tests/$t" ] || die "$build/tests/$t is not built"
 done
-[ -x "$build/panonav" ] || die "$build/panonav is not built"
+[ -x "$build/bin/panonav" ] || die "$build/bin/panonav is not built"
 
 # --- the kernel: Debian's linux-image-amd64, fetched with apt, kept in $work/kernel -----------
 kdir=$work/kernel
@@ -134,7 +134,7 @@ copy_program() {
 for t in "${tests[@]/#/vm/}" "${unit_tests[@]}"; do
   copy_program "$build/tests/$t" "/opt/panonav/bin/${t##*/}"
 done
-copy_program "$build/panonav" /opt/panonav/bin/panonav
+copy_program "$build/bin/panonav" /opt/panonav/bin/panonav
 for p in candump cansend stdbuf; do copy_program "$(command -v $p)" "/usr/bin/$p"; done
 copy_program /usr/libexec/coreutils/libstdbuf.so /usr/libexec/coreutils/libstdbuf.so
 for p in ip tc; do copy_program "$(command -v $p)" "/usr/sbin/$p"; done

@@ -6,7 +6,7 @@ The PLY is parsed here from its header with numpy (docs/USER_GUIDE.md, "Seeing t
 3-D"); the points are checked against infer's own depth.npy (ranges from the camera equal the
 depth times the depth scale the header names) and colours against semantic.png and the input
 image. Run as `python3 test_ply_cloud.py PANONAV` (ctest does), or with unittest/pytest, which
-take $PANONAV_CLI or else build/panonav; without a built program it is skipped.
+take $PANONAV_CLI or else build/bin/panonav; without a built program it is skipped.
 """
 import json
 import os
@@ -22,8 +22,8 @@ MODEL = os.path.join(ROOT, "models", "demo-lite-int8.safetensors")
 IMAGE = os.path.join(ROOT, "data", "scenes", "000000_rgb.png")
 # The program ctest names, else the README's build of this checkout.
 CLI = os.environ.get("PANONAV_CLI", "")
-if not CLI and os.access(os.path.join(ROOT, "build", "panonav"), os.X_OK):
-    CLI = os.path.join(ROOT, "build", "panonav")
+if not CLI and os.access(os.path.join(ROOT, "build", "bin", "panonav"), os.X_OK):
+    CLI = os.path.join(ROOT, "build", "bin", "panonav")
 
 TYPES = {"float": "<f4", "uchar": "u1"}
 
