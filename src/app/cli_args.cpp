@@ -142,4 +142,11 @@ Result<int> Args::get_int_or(std::string_view name, int fallback) const {
   return it == values_.end() ? Result<int>(fallback) : parse_int(*o, it->second.back());
 }
 
+Result<EngineOptions> engine_options(const Args& args) {
+  EngineOptions o;
+  PANONAV_ASSIGN_OR_RETURN(o.threads, args.get_int("threads"));
+  PANONAV_ASSIGN_OR_RETURN(o.isa, args.get_isa("isa"));
+  return o;
+}
+
 }  // namespace panonav::app

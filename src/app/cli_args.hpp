@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "panonav/engine.hpp"
 #include "panonav/isa.hpp"
 #include "panonav/status.hpp"
 
@@ -82,5 +83,8 @@ class Args {
   std::vector<std::string> positional_;
   std::map<std::string, std::vector<std::string>, std::less<>> values_;  // flags hold ""
 };
+
+// The engine options of a command with --threads and --isa.
+Result<EngineOptions> engine_options(const Args& args);
 
 }  // namespace panonav::app

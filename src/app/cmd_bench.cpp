@@ -53,11 +53,9 @@ int cmd_bench(const Args& args) {
   if (!frames) return fail(frames.status());
   auto model = Model::load(args.positional()[0]);
   if (!model) return fail(model.status());
-  EngineOptions opts;
-  opts.threads = *threads;
-  auto requested_isa = args.get_isa("isa");
-  if (!requested_isa) return fail(requested_isa.status());
-  opts.isa = *requested_isa;
+  auto engine_opts = engine_options(args);
+  if (!engine_opts) return fail(engine_opts.status());
+  EngineOptions opts = *engine_opts;
   opts.profile = true;
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());

@@ -157,11 +157,9 @@ int cmd_infer(const Args& args) {
     return fail(s);
   }
 
-  EngineOptions opts;
-  opts.threads = *threads;
-  auto isa = args.get_isa("isa");
-  if (!isa) return fail(isa.status());
-  opts.isa = *isa;
+  auto engine_opts = engine_options(args);
+  if (!engine_opts) return fail(engine_opts.status());
+  EngineOptions opts = *engine_opts;
   auto engine = Engine::create(*model, opts);
   if (!engine) return fail(engine.status());
   InferenceOutputs out;

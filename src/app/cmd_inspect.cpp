@@ -187,11 +187,9 @@ int cmd_inspect(const Args& args) {
   if (!threads) return fail(threads.status());
   auto model = Model::load(args.positional()[0]);
   if (!model) return fail(model.status());
-  EngineOptions opts;
-  opts.threads = *threads;
-  auto isa = args.get_isa("isa");
-  if (!isa) return fail(isa.status());
-  opts.isa = *isa;
+  auto engine_opts = engine_options(args);
+  if (!engine_opts) return fail(engine_opts.status());
+  EngineOptions opts = *engine_opts;
   auto report = make_report(*model, opts);
   if (!report) return fail(report.status());
   if (!report->provenance_warning.empty()) {
