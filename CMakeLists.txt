@@ -169,6 +169,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/panonavConfigVersion.cmak
 install(FILES ${PROJECT_BINARY_DIR}/panonavConfig.cmake ${PROJECT_BINARY_DIR}/panonavConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/panonav)
 
+# pkg-config files beside the CMake packages (panonav.pc, panonav_firmware_if.pc).
+include(cmake/PkgConfig.cmake)
+
 # The Debian package (scripts/package.sh): its extra files and the CPack settings.
 if(PANONAV_PACKAGE)
   include(cmake/Packaging.cmake)

@@ -6,7 +6,7 @@
 if(PANONAV_WITH_IMAGE_IO)
   find_package(PNG REQUIRED)
   find_package(JPEG REQUIRED)
-  set(panonav_image_codecs png_codec.cpp jpeg_codec.cpp)
+  set(panonav_image_codecs png_codec.cpp jpeg_codec.cpp jpeg_encoder.cpp)
 else()
   set(panonav_image_codecs image_codecs_disabled.cpp)
 endif()

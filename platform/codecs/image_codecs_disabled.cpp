@@ -32,3 +32,11 @@ Status encode_png_file(const std::string& path, const std::uint8_t*, int, int, s
 }
 
 }  // namespace panonav::codecs::detail
+
+namespace panonav::codecs {
+
+Status encode_jpeg(vision::ImageView, int, std::vector<std::uint8_t>&) {
+  return unsupported("encode_jpeg: this build has no PNG/JPEG support (PANONAV_WITH_IMAGE_IO=OFF)");
+}
+
+}  // namespace panonav::codecs

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "panonav/status.hpp"
 #include "vision/image.hpp"
@@ -67,5 +68,10 @@ Status write_png_rgb(const std::string& path, vision::ImageView image,
                      std::span<const std::string> inputs = {});
 Status write_png_gray(const std::string& path, vision::GrayView image,
                       std::span<const std::string> inputs = {});
+
+// Encodes `image` as a baseline JPEG of `quality` (1..100) into `out` (its capacity is kept
+// between calls, so a caller that reuses it allocates only when a frame is larger than any
+// before). For the live view; Unsupported without image I/O.
+Status encode_jpeg(vision::ImageView image, int quality, std::vector<std::uint8_t>& out);
 
 }  // namespace panonav::codecs

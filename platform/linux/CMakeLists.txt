@@ -9,7 +9,7 @@ target_include_directories(panonav_linux PUBLIC ${PROJECT_SOURCE_DIR}/platform)
 option(PANONAV_WITH_LIBCAMERA "Camera backend on libcamera (found with pkg-config)" OFF)
 if(PANONAV_WITH_LIBCAMERA)
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(LIBCAMERA REQUIRED IMPORTED_TARGET libcamera)
+  pkg_check_modules(LIBCAMERA REQUIRED IMPORTED_TARGET GLOBAL libcamera)
   add_library(panonav_libcamera OBJECT libcamera_camera.cpp)
   target_include_directories(panonav_libcamera PUBLIC ${PROJECT_SOURCE_DIR}/include
                              ${PROJECT_SOURCE_DIR}/platform)

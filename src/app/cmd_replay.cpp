@@ -2,17 +2,18 @@
 // `panonav replay [--model MODEL] [--frames DIR] --out OUTDIR [--threads N] [--config FILE]`:
 // every frame of a folder through the daemon's per-frame path (preprocess, inference, sectors,
 // CAN encoding), one after the other so that none is dropped. Prints one line per frame,
-// writes OUTDIR/can.log (`candump -L` format: canplayer replays it onto a bus) and
-// OUTDIR/NNNNNN_overlay.png, and scores the sectors where a scene has ground truth. With
-// --cloud also OUTDIR/NNNNNN_cloud.ply, the frame in the robot frame (app/ply_file.hpp).
+// writes OUTDIR/can.log (`candump -L` format: canplayer replays it onto a bus),
+// OUTDIR/NNNNNN_overlay.png (app/overlay_renderer.hpp), OUTDIR/latency.png and OUTDIR/index.html
+// (app/replay_report.hpp), and scores the sectors where a scene has ground truth. With --cloud
+// also OUTDIR/NNNNNN_cloud.ply, the frame in the robot frame (app/ply_file.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -22,10 +23,12 @@
 #include "app/daemon_config.hpp"
 #include "app/data_dir.hpp"
 #include "app/latency_histogram.hpp"
-#include "app/overlay.hpp"
+#include "app/overlay_renderer.hpp"
 #include "app/perception.hpp"
 #include "app/ply_file.hpp"
 #include "app/replay_frames.hpp"
+#include "app/replay_report.hpp"
+#include "app/scan_summary.hpp"
 #include "app/scene_options.hpp"
 #include "app/self_mask_file.hpp"
 #include "can/can_log_bus.hpp"
@@ -53,32 +56,22 @@ Result<std::string> resolve_model(const Args& args, const std::optional<DaemonCo
                    installed_data_dir() + " (run from the source tree, or pass --model FILE)");
 }
 
-double bearing_deg(const SectorScan& scan, int i) {
-  double d = scan.centre_angle_rad(i) * 180.0 / std::numbers::pi;
-  if (d > 180.0) d -= 360.0;
-  return d;
-}
-
 // "nearest obstacle 1.17 m at -95.0 deg, free 12/72"
 std::string describe_scan(const SectorScan& scan) {
-  int nearest = -1, free = 0;
-  for (int i = 0; i < scan.count; ++i) {
-    const Sector& s = scan.sectors[static_cast<std::size_t>(i)];
-    if (s.state == SectorState::kFree) ++free;
-    if (s.state == SectorState::kObstacle &&
-        (nearest < 0 || s.range_m < scan.sectors[static_cast<std::size_t>(nearest)].range_m)) {
-      nearest = i;
-    }
-  }
+  const int free = count_sectors(scan).free;
   char buf[160];
-  if (nearest >= 0) {
+  if (const std::optional<NearestObstacle> n = nearest_obstacle(scan)) {
     std::snprintf(buf, sizeof buf, "nearest obstacle %.2f m at %.1f deg, free %d/%d",
-                  scan.sectors[static_cast<std::size_t>(nearest)].range_m,
-                  bearing_deg(scan, nearest), free, scan.count);
+                  static_cast<double>(n->range_m), n->bearing_deg, free, scan.count);
   } else {
     std::snprintf(buf, sizeof buf, "no obstacle, free %d/%d", free, scan.count);
   }
   return buf;
+}
+
+// The model's name as the caption shows it: its file name (the folder says nothing of the model).
+std::string file_name(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
 }
 
 bool same_options(const nav::FreeSpaceOptions& a, const nav::FreeSpaceOptions& b) {
@@ -90,12 +83,68 @@ bool same_options(const nav::FreeSpaceOptions& a, const nav::FreeSpaceOptions& b
 
 class Replayer {
  public:
-  // cloud: also each frame's point cloud, coloured so.
+  // cloud: also each frame's point cloud, coloured so. model_name and class_names label the
+  // overlays.
   Replayer(Engine& engine, nav::FreeSpaceOptions base, CanScanSender& sender, std::string out,
-           std::optional<CloudColors> cloud)
-      : engine_(engine), base_(base), sender_(sender), out_(std::move(out)), cloud_(cloud) {}
+           std::optional<CloudColors> cloud, std::string model_name,
+           std::vector<std::string> class_names)
+      : engine_(engine),
+        base_(base),
+        sender_(sender),
+        out_(std::move(out)),
+        cloud_(cloud),
+        model_name_(std::move(model_name)),
+        class_names_(std::move(class_names)) {}
 
+  // Runs one frame and keeps its row for the index page, whether it ran or not.
   Status frame(std::size_t index, const ReplayFrame& f) {
+    ReplayRow row;
+    row.index = index;
+    row.name = f.name;
+    const Status s = run_frame(index, f, row);
+    rows_.push_back(std::move(row));
+    return s;
+  }
+  // Why the last frame was skipped, as printed.
+  void mark_skipped(const std::string& why) { rows_.back().skipped = why; }
+
+  // The run's last line, as printed and as the index page repeats it.
+  std::string summary(std::size_t frames) const {
+    LatencyHistogram::Snapshot s;
+    latency_.snapshot(&s);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%zu frames: latency p50 %.1f ms, p99 %.1f ms, max %.1f ms",
+                  frames, s.percentile_ms(50), s.percentile_ms(99), s.max_ms);
+    std::string line = buf;
+    if (scored_ > 0) {
+      std::snprintf(buf, sizeof buf,
+                    "; sector error over %zu scenes: mean of medians %.3f m, mean %.3f m", scored_,
+                    median_sum_ / static_cast<double>(scored_),
+                    mean_sum_ / static_cast<double>(scored_));
+      line += buf;
+    }
+    return line +
+           (overlay_available() ? "; CAN log, overlays and index.html in "
+                                : "; CAN log and index.html in ") +
+           out_;
+  }
+
+  // OUTDIR/latency.png (where this build draws) and OUTDIR/index.html, after the last frame.
+  // `inputs`: what the run read, never to be overwritten.
+  Status write_report(const std::string& heading, const std::string& summary,
+                      std::span<const std::string> inputs) const {
+    ReplayPage page;
+    page.heading = heading;
+    page.summary = summary;
+    page.rows = rows_;
+    LatencyHistogram::Snapshot s;
+    latency_.snapshot(&s);
+    return write_replay_report(out_, std::move(page), s.percentile_ms(50), s.percentile_ms(99),
+                               inputs);
+  }
+
+ private:
+  Status run_frame(std::size_t index, const ReplayFrame& f, ReplayRow& row) {
     PANONAV_ASSIGN_OR_RETURN(vision::RgbImage image, codecs::read_image_file(f.image));
     std::optional<eval::SceneMeta> meta;
     if (!f.truth.empty()) {
@@ -119,6 +168,10 @@ class Replayer {
     const auto t1 = std::chrono::steady_clock::now();
     const std::int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
     latency_.add(ns);
+    row.latency_ms = static_cast<double>(ns) * 1e-6;
+    row.sectors = scan.count;
+    row.counts = count_sectors(scan);
+    row.nearest = nearest_obstacle(scan);
     PANONAV_RETURN_IF_ERROR(sender_.send_status(0, static_cast<std::uint32_t>(ns / 1000000)));
 
     char head[64];
@@ -128,17 +181,26 @@ class Replayer {
     std::snprintf(head, sizeof head, ": %.1f ms, ", static_cast<double>(ns) * 1e-6);
     line += head;
     line += describe_scan(scan);
-    if (meta) PANONAV_RETURN_IF_ERROR(score(scan, *meta, &line));
+    if (meta) PANONAV_RETURN_IF_ERROR(score(scan, *meta, &line, &row));
     std::printf("%s\n", line.c_str());
 
-    PANONAV_ASSIGN_OR_RETURN(vision::RgbImage canvas,
-                             vision::RgbImage::create(overlay_width(w, h), overlay_height(h)));
-    PANONAV_RETURN_IF_ERROR(draw_overlay(input_.data(), perception_->outputs(), scan,
-                                         options.max_range_m, canvas.mutable_view()));
-    char name[32];
-    std::snprintf(name, sizeof name, "/%06zu_overlay.png", index);
     const std::string inputs[] = {f.image};
-    PANONAV_RETURN_IF_ERROR(codecs::write_png_rgb(out_ + name, canvas.view(), inputs));
+    char name[32];
+    if (overlay_available()) {
+      OverlayInputs in;
+      in.rgb = {input_.data(), w, h, static_cast<std::size_t>(w) * 3};
+      in.outputs = perception_->outputs();
+      in.scan = &scan;
+      in.diagnostics = &perception_->diagnostics();
+      in.class_names = class_names_;
+      in.footprint = options.footprint;
+      in.caption = {f.name, index, scan.timestamp_ns, row.latency_ms, model_name_};
+      RgbImage canvas;
+      PANONAV_RETURN_IF_ERROR(draw_overlay(in, canvas));
+      std::snprintf(name, sizeof name, "%06zu_overlay.png", index);
+      PANONAV_RETURN_IF_ERROR(codecs::write_png_rgb(out_ + "/" + name, canvas.view(), inputs));
+      row.overlay = name;
+    }
     if (!cloud_) return Status::ok();
     // The scene's mount (options) and the scale this frame's sectors used.
     const InferenceOutputs& o = perception_->outputs();
@@ -153,20 +215,6 @@ class Replayer {
     return write_cloud(out_ + name, frame, *cloud_, inputs).status();
   }
 
-  void summary(std::size_t frames) const {
-    LatencyHistogram::Snapshot s;
-    latency_.snapshot(&s);
-    std::printf("%zu frames: latency p50 %.1f ms, p99 %.1f ms, max %.1f ms", frames,
-                s.percentile_ms(50), s.percentile_ms(99), s.max_ms);
-    if (scored_ > 0) {
-      std::printf("; sector error over %zu scenes: mean of medians %.3f m, mean %.3f m", scored_,
-                  median_sum_ / static_cast<double>(scored_),
-                  mean_sum_ / static_cast<double>(scored_));
-    }
-    std::printf("; CAN log and overlays in %s\n", out_.c_str());
-  }
-
- private:
   // (Re)builds what depends on the frame size and the sector options; not timed.
   Status prepare(const vision::RgbImage& image, const nav::FreeSpaceOptions& options) {
     if (!perception_ || !same_options(options, perception_->options())) {
@@ -192,7 +240,8 @@ class Replayer {
   int p_w() const { return perception_->input_width(); }
   int p_h() const { return perception_->input_height(); }
 
-  Status score(const SectorScan& scan, const eval::SceneMeta& meta, std::string* line) {
+  Status score(const SectorScan& scan, const eval::SceneMeta& meta, std::string* line,
+               ReplayRow* row) {
     if (meta.truth.count != scan.count) {
       return invalid_argument("ground truth has " + std::to_string(meta.truth.count) +
                               " sectors but the scan has " + std::to_string(scan.count));
@@ -205,6 +254,8 @@ class Replayer {
     std::snprintf(buf, sizeof buf, ", sector error median %.3f m mean %.3f m", m.median_m,
                   m.mean_m);
     *line += buf;
+    row->error_median_m = m.median_m;
+    row->error_mean_m = m.mean_m;
     if (m.count > 0) {
       median_sum_ += m.median_m;
       mean_sum_ += m.mean_m;
@@ -218,6 +269,9 @@ class Replayer {
   CanScanSender& sender_;
   std::string out_;
   std::optional<CloudColors> cloud_;
+  std::string model_name_;
+  std::vector<std::string> class_names_;
+  std::vector<ReplayRow> rows_;
   std::optional<Perception> perception_;
   std::optional<vision::Preprocessor> pre_;
   std::vector<float> input_;
@@ -276,9 +330,12 @@ int cmd_replay(const Args& args) {
   so.fd = settings.can.fd;
   CanScanSender sender(*bus, so);
 
-  std::printf("replay: %zu frames from %s, model %s (%dx%d, %d thread(s), %s)\n", frames->size(),
-              frames_dir.c_str(), model_path->c_str(), model->config().input_w,
-              model->config().input_h, engine->threads(), engine->isa_name());
+  char numbers[96];
+  std::snprintf(numbers, sizeof numbers, " (%dx%d, %d thread(s), %s)", model->config().input_w,
+                model->config().input_h, engine->threads(), engine->isa_name());
+  const std::string heading = "replay: " + std::to_string(frames->size()) + " frames from " +
+                              frames_dir + ", model " + *model_path + numbers;
+  std::printf("%s\n", heading.c_str());
   // The mask image once, at the model's map size: FreeSpace is rebuilt per scene, the body is
   // not, and a missing mask is the run's error, not every frame's.
   nav::FreeSpaceOptions base = settings.free_space;
@@ -287,7 +344,15 @@ int cmd_replay(const Args& args) {
       !s) {
     return fail(s);
   }
-  Replayer replayer(*engine, base, sender, out, cloud);
+  // Whatever path the run leaves by, after its last picture.
+  struct ReleaseDrawingCaches {
+    ~ReleaseDrawingCaches() { release_drawing_caches(); }
+  } release_caches;
+  Replayer replayer(*engine, base, sender, out, cloud, file_name(*model_path),
+                    model->config().class_names);
+  if (!overlay_available()) {
+    std::printf("replay: no overlays: this panonav was built without cairo\n");
+  }
   // A frame that cannot be processed is named, skipped and counted; the frames after it still
   // run, the stop scan still ends can.log, and the exit status says that frames were skipped.
   std::size_t skipped = 0;
@@ -298,14 +363,20 @@ int cmd_replay(const Args& args) {
     ++skipped;
     // Most messages already start with the file's path; name it only where one does not.
     const bool named = s.message().find(f.name) != std::string::npos;
-    std::printf("[%zu] %s: skipped: %s%s\n", i, f.name.c_str(),
-                named ? "" : (f.image + ": ").c_str(), s.message().c_str());
+    const std::string why = (named ? "" : f.image + ": ") + s.message();
+    std::printf("[%zu] %s: skipped: %s\n", i, f.name.c_str(), why.c_str());
+    replayer.mark_skipped(why);
   }
   const Status stopped = sender.send_stop();
   const Status flushed = bus->flush();
   if (!stopped.is_ok()) return fail(stopped);
   if (!flushed.is_ok()) return fail(flushed);
-  replayer.summary(frames->size() - skipped);
+  const std::string summary = replayer.summary(frames->size() - skipped);
+  std::printf("%s\n", summary.c_str());
+  // The page and the plot only after the log is complete: a reader of can.log need not wait.
+  std::vector<std::string> inputs = {*model_path};
+  for (const ReplayFrame& f : *frames) inputs.push_back(f.image);
+  if (Status s = replayer.write_report(heading, summary, inputs); !s) return fail(s);
   if (skipped > 0) {
     return fail(data_loss(std::to_string(skipped) + " of " + std::to_string(frames->size()) +
                           " frames could not be processed (named above); the others were"));

@@ -18,6 +18,7 @@
 #include "app/daemon_backends.hpp"
 #include "app/daemon_config.hpp"
 #include "app/daemon_signals.hpp"
+#include "app/daemon_web.hpp"
 #include "app/log_queue.hpp"
 #include "app/perception.hpp"
 #include "app/pipeline.hpp"
@@ -113,15 +114,32 @@ int cmd_run(const Args& args) {
   if (auto isa = kernels::parse_isa(engine->isa_name())) po.isa = *isa;
   auto perception = Perception::create(*engine, config->free_space);
   if (!perception) return fail(perception.status());
+  std::unique_ptr<ViewTap> tap;
+  if (config->web.enabled) {
+    auto made = ViewTap::create(model->config().input_w, model->config().input_h);
+    if (!made) return fail(made.status());
+    tap = std::move(*made);
+    po.view_tap = tap.get();
+  }
   auto pipeline = Pipeline::create(**camera, *perception, **bus, po);
   if (!pipeline) return fail(pipeline.status());
   if (Status s = (*pipeline)->start(); !s.is_ok()) return fail(s);
+  std::unique_ptr<WebView> web;
+  if (tap) {
+    auto started = start_daemon_web_view(*config, *engine, **pipeline, *tap, program_version());
+    if (!started) {
+      (void)(*pipeline)->stop();  // the STOP scan still goes out
+      log.close(kLogPatience);
+      return fail(started.status());
+    }
+    web = std::move(*started);
+  }
 
-  const std::string ready = "running: camera " +
-                            std::string(camera_backend_name(config->camera.backend)) + " " +
-                            config->camera.device + ", model " + config->model.path + " (" +
-                            std::to_string(engine->threads()) + " thread(s), " +
-                            engine->isa_name() + "), CAN " + can_destination(config->can);
+  const std::string ready =
+      "running: camera " + std::string(camera_backend_name(config->camera.backend)) + " " +
+      config->camera.device + ", model " + config->model.path + " (" +
+      std::to_string(engine->threads()) + " thread(s), " + engine->isa_name() + "), CAN " +
+      can_destination(config->can) + (web ? ", web view " + web->url() : "");
   log.post(ready.c_str());
   notify_ready(ready.c_str());
   for (int sig : signals->inherited_ignored()) {
@@ -161,6 +179,7 @@ int cmd_run(const Args& args) {
     }
   }
   notify_stopping();
+  if (web) web->stop();
   const Status stopped = (*pipeline)->stop();
   describe_since_start(**pipeline, started, *all, line);
   log.post((std::string("total ") + line).c_str());

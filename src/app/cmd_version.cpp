@@ -27,6 +27,7 @@ constexpr Feature kFeatures[] = {
     {"yaml", PANONAV_FEATURE_YAML != 0},
     {"libcamera", PANONAV_FEATURE_LIBCAMERA != 0},
     {"systemd", PANONAV_FEATURE_SYSTEMD != 0},
+    {"cairo", PANONAV_FEATURE_CAIRO != 0},
 };
 
 // The ISAs whose kernels are in this binary: the same architecture test that
@@ -57,6 +58,10 @@ std::string usable_isas() {
 }
 
 }  // namespace
+
+const char* program_version() {
+  return PANONAV_VERSION;
+}
 
 int cmd_version(const Args&) {
   std::printf("panonav %s\n", PANONAV_VERSION);

@@ -20,6 +20,8 @@ int cmd_record(const Args& args);
 int cmd_replay(const Args& args);
 int cmd_run(const Args& args);
 int cmd_version(const Args& args);
+// "0.1.0": the project version this program was built as.
+const char* program_version();
 
 // Prints "panonav: <status>" to stderr and returns 1.
 int fail(const Status& status);

@@ -353,11 +353,47 @@ Status parse_realtime(const Section& s, RealtimeConfig& r) {
   return Status::ok();
 }
 
+// "HOST:PORT" or "[V6]:PORT".
+Status parse_listen(const Section& s, WebConfig& w) {
+  std::string listen = w.host + ":" + std::to_string(w.port);
+  PANONAV_RETURN_IF_ERROR(s.text("listen", false, &listen));
+  const std::size_t colon = listen.rfind(':');
+  std::string host = colon == std::string::npos ? "" : listen.substr(0, colon);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+  }
+  const ParsedInteger port =
+      parse_config_integer(colon == std::string::npos ? "" : listen.substr(colon + 1), false);
+  if (host.empty() || !port.ok || port.value < 1 || port.value > 65535) {
+    return s.error("listen", "expected HOST:PORT with a port 1..65535, got \"" + listen + "\"");
+  }
+  w.host = host;
+  w.port = static_cast<int>(port.value);
+  return Status::ok();
+}
+
+Status parse_web(const Section& s, WebConfig& w) {
+  PANONAV_RETURN_IF_ERROR(s.check_keys({"enabled", "listen", "token", "max_fps", "jpeg_quality"}));
+  PANONAV_RETURN_IF_ERROR(s.boolean("enabled", &w.enabled));
+  PANONAV_RETURN_IF_ERROR(parse_listen(s, w));
+  PANONAV_RETURN_IF_ERROR(s.text("token", true, &w.token));
+  PANONAV_RETURN_IF_ERROR(s.number("max_fps", 0.0, 60.0, true, &w.max_fps));
+  PANONAV_RETURN_IF_ERROR(s.integer("jpeg_quality", 1, 100, &w.jpeg_quality));
+  if (w.enabled && w.token.empty() && !is_loopback_host(w.host)) {
+    return s.error("token", "required to listen on " + w.host +
+                                ", which is not a loopback address (the view shows the camera)");
+  }
+  if (!w.token.empty() && w.token.size() < 16) {
+    return s.error("token", "shorter than 16 characters");
+  }
+  return Status::ok();
+}
+
 Status parse_root(const YAML::Node& root, DaemonConfig& c) {
   if (root.IsNull()) return Status::ok();  // an empty file: every default
   const Section top(root, "");
   PANONAV_RETURN_IF_ERROR(top.check_keys(
-      {"camera", "model", "mount", "sectors", "can", "health", "logging", "realtime"}));
+      {"camera", "model", "mount", "sectors", "can", "health", "logging", "realtime", "web"}));
   struct Part {
     const char* key;
     Status (*parse)(const Section&, DaemonConfig&);
@@ -371,6 +407,7 @@ Status parse_root(const YAML::Node& root, DaemonConfig& c) {
       {"health", [](const Section& s, DaemonConfig& d) { return parse_health(s, d.health); }},
       {"logging", [](const Section& s, DaemonConfig& d) { return parse_logging(s, d.logging); }},
       {"realtime", [](const Section& s, DaemonConfig& d) { return parse_realtime(s, d.realtime); }},
+      {"web", [](const Section& s, DaemonConfig& d) { return parse_web(s, d.web); }},
   };
   for (const Part& p : parts) {
     if (top.has(p.key)) PANONAV_RETURN_IF_ERROR(p.parse(Section(root[p.key], p.key), c));

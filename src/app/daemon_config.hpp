@@ -69,6 +69,22 @@ struct RealtimeConfig {
   std::vector<int> cpu_affinity;  // empty: any CPU
 };
 
+// The live view (docs/CONFIG.md, "web"): off unless enabled. Listening beyond loopback needs a
+// token, which every request must then carry (Authorization: Bearer, or ?token=).
+struct WebConfig {
+  bool enabled = false;
+  std::string host = "127.0.0.1";  // listen: HOST:PORT
+  int port = 8080;
+  std::string token;   // "" allowed only on a loopback address
+  double max_fps = 2;  // overlays rendered and encoded per second at most, with clients only
+  int jpeg_quality = 80;
+};
+
+// True for 127.0.0.0/8, ::1 and "localhost".
+inline bool is_loopback_host(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
 struct DaemonConfig {
   CameraConfig camera;
   ModelConfig model;
@@ -77,6 +93,7 @@ struct DaemonConfig {
   HealthConfig health;
   LoggingConfig logging;
   RealtimeConfig realtime;
+  WebConfig web;
 };
 
 // Parses YAML `text`; `name` (usually the path) prefixes every error.

@@ -24,6 +24,7 @@ void LatencyHistogram::add(std::int64_t latency_ns) {
   const auto ns = static_cast<std::uint64_t>(std::max<std::int64_t>(latency_ns, 0));
   bins_[static_cast<std::size_t>(bin_of(static_cast<double>(ns) * 1e-6))].fetch_add(
       1, std::memory_order_relaxed);
+  sum_ns_.fetch_add(ns, std::memory_order_relaxed);
   std::uint64_t seen = max_ns_.load(std::memory_order_relaxed);
   while (ns > seen && !max_ns_.compare_exchange_weak(seen, ns, std::memory_order_relaxed)) {
   }
@@ -36,6 +37,7 @@ void LatencyHistogram::snapshot(Snapshot* out) const {
     out->count += out->bins[i];
   }
   out->max_ms = static_cast<double>(max_ns_.load(std::memory_order_relaxed)) * 1e-6;
+  out->sum_ms = static_cast<double>(sum_ns_.load(std::memory_order_relaxed)) * 1e-6;
 }
 
 double LatencyHistogram::Snapshot::percentile_ms(double p) const {
@@ -57,6 +59,7 @@ LatencyHistogram::Snapshot LatencyHistogram::Snapshot::diff(const Snapshot& earl
     d.bins[i] = bins[i] - earlier.bins[i];
     d.count += d.bins[i];
   }
+  d.sum_ms = sum_ms - earlier.sum_ms;
   // The interval's own maximum to a bin's resolution (the exact one is known only overall).
   d.max_ms = 0;
   for (int i = kBins - 1; i >= 0; --i) {

@@ -24,6 +24,7 @@ class LatencyHistogram {
     // Exact over everything added so far; for a diff(), the upper edge of the interval's
     // highest bin (never above the exact maximum).
     double max_ms = 0;
+    double sum_ms = 0;  // of every latency added (a Prometheus histogram's _sum)
 
     // The p-th percentile (0 < p <= 100) in ms, 0 with no samples.
     double percentile_ms(double p) const;
@@ -43,6 +44,7 @@ class LatencyHistogram {
  private:
   std::array<std::atomic<std::uint64_t>, kBins> bins_{};
   std::atomic<std::uint64_t> max_ns_{0};
+  std::atomic<std::uint64_t> sum_ns_{0};
 };
 
 }  // namespace panonav::app

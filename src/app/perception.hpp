@@ -31,6 +31,10 @@ class Perception final : public SceneInference {
   int input_height() const override { return engine_->config().input_h; }
   int sectors() const override { return free_space_.options().sectors; }
   PerceptionReport report() const override;
+  const InferenceOutputs* last_outputs() const override { return &outputs_; }
+  const FreeSpaceDiagnostics* last_diagnostics() const override {
+    return &free_space_.diagnostics();
+  }
 
  private:
   Perception(Engine& engine, nav::FreeSpace free_space)

@@ -251,6 +251,12 @@ void Pipeline::inference_loop() {
         if (s.is_ok()) {
           frames_inferred_.add();
           note_report(model_.report());
+          if (options_.view_tap != nullptr) {
+            options_.view_tap->offer(reinterpret_cast<const float*>(in.input.data()),
+                                     model_.last_outputs(), out.scan, model_.last_diagnostics(),
+                                     in.camera_ns,
+                                     static_cast<double>(now_ns() - in.origin_ns) * 1e-6);
+          }
         } else {
           inference_errors_.add();
         }

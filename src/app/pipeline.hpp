@@ -35,6 +35,7 @@
 #include "app/latency_histogram.hpp"
 #include "app/newest_slot.hpp"
 #include "app/scene_inference.hpp"
+#include "app/view_tap.hpp"
 #include "base/aligned_buffer.hpp"
 #include "kernels/dispatch.hpp"
 #include "panonav/camera.hpp"
@@ -65,6 +66,8 @@ struct PipelineOptions {
   bool lockstep = false;
   std::function<void(const char* line)> log;  // statistics and error lines; default: stderr
   std::function<Status()> flush;              // called after the stop scan, e.g. SocketCAN's
+  // The live view's tap (app/view_tap.hpp), offered every good result; null: no view.
+  ViewTap* view_tap = nullptr;
 };
 
 // Counters since start(); each is read atomically.

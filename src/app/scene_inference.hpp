@@ -6,6 +6,8 @@
 
 #include <limits>
 
+#include "panonav/engine.hpp"
+#include "panonav/free_space.hpp"
 #include "panonav/sectors.hpp"
 #include "panonav/status.hpp"
 
@@ -35,6 +37,10 @@ class SceneInference {
   // After a successful run(); the default (a stage without free-space diagnostics) reports
   // nothing. Must not allocate.
   virtual PerceptionReport report() const { return {}; }
+  // After a successful run(), for the live view: the network's outputs and the free-space
+  // diagnostics, valid until the next run(); null for a stage that has none.
+  virtual const InferenceOutputs* last_outputs() const { return nullptr; }
+  virtual const FreeSpaceDiagnostics* last_diagnostics() const { return nullptr; }
 };
 
 }  // namespace panonav::app

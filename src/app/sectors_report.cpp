@@ -10,62 +10,68 @@ namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // JSON has no NaN or infinity: a missing value is null (the caller says what infinity means).
-void number(const char* key, double v, double factor = 1.0) {
+void number(std::FILE* out, const char* key, double v, double factor = 1.0) {
   if (std::isfinite(v)) {
-    std::printf("\"%s\": %.6g", key, v * factor);
+    std::fprintf(out, "\"%s\": %.6g", key, v * factor);
   } else {
-    std::printf("\"%s\": null", key);
+    std::fprintf(out, "\"%s\": null", key);
   }
 }
 
-void print_mount(const nav::MountHealth& m) {
-  std::printf("\"mount\": {\"fitted\": %s, \"points\": %d, ", m.fitted ? "true" : "false",
-              m.points);
-  number("roll_deg", m.roll_rad, kRadToDeg);
-  std::printf(", ");
-  number("pitch_deg", m.pitch_rad, kRadToDeg);
-  std::printf(", ");
-  number("height_m", m.height_m);
-  std::printf(", ");
-  number("plane_rms_m", m.plane_rms_m);
-  std::printf(", \"disagrees\": %s, \"suspect_frames\": %d, \"mount_suspect\": %s}",
-              m.disagrees ? "true" : "false", m.suspect_frames, m.mount_suspect ? "true" : "false");
+void print_mount(std::FILE* out, const nav::MountHealth& m) {
+  std::fprintf(out, "\"mount\": {\"fitted\": %s, \"points\": %d, ", m.fitted ? "true" : "false",
+               m.points);
+  number(out, "roll_deg", m.roll_rad, kRadToDeg);
+  std::fprintf(out, ", ");
+  number(out, "pitch_deg", m.pitch_rad, kRadToDeg);
+  std::fprintf(out, ", ");
+  number(out, "height_m", m.height_m);
+  std::fprintf(out, ", ");
+  number(out, "plane_rms_m", m.plane_rms_m);
+  std::fprintf(out, ", \"disagrees\": %s, \"suspect_frames\": %d, \"mount_suspect\": %s}",
+               m.disagrees ? "true" : "false", m.suspect_frames,
+               m.mount_suspect ? "true" : "false");
 }
 
 }  // namespace
 
-void print_sectors_json(const SectorScan& scan, const nav::FreeSpaceDiagnostics& diag) {
-  std::printf("{\"sectors\": [");
+void write_sectors_json(std::FILE* out, const SectorScan& scan,
+                        const nav::FreeSpaceDiagnostics& diag, const char* extra_fields) {
+  std::fprintf(out, "{%s\"sectors\": [", extra_fields);
   for (int i = 0; i < scan.count; ++i) {
     const auto u = static_cast<std::size_t>(i);
     const Sector& s = scan.sectors[u];
-    std::printf("%s\n  {\"angle_deg\": %.4f, \"range_m\": ", i == 0 ? "" : ",",
-                scan.centre_angle_rad(i) * kRadToDeg);
+    std::fprintf(out, "%s\n  {\"angle_deg\": %.4f, \"range_m\": ", i == 0 ? "" : ",",
+                 scan.centre_angle_rad(i) * kRadToDeg);
     if (s.state == SectorState::kUnknown) {
-      std::printf("null");
+      std::fprintf(out, "null");
     } else {
-      std::printf("%.4f", s.range_m);
+      std::fprintf(out, "%.4f", s.range_m);
     }
-    std::printf(", \"state\": \"%s\"", sector_state_name(s.state));
+    std::fprintf(out, ", \"state\": \"%s\"", sector_state_name(s.state));
     if (i < diag.sectors) {
       const float boundary = diag.boundary_m[u];
-      std::printf(", \"source\": \"%s\", ", nav::sector_source_name(diag.source[u]));
-      number("boundary_m", boundary);
+      std::fprintf(out, ", \"source\": \"%s\", ", nav::sector_source_name(diag.source[u]));
+      number(out, "boundary_m", boundary);
       // +inf: the floor reaches the horizon, which null alone would not tell from no boundary.
-      std::printf(", \"floor_open\": %s, ", std::isinf(boundary) ? "true" : "false");
-      number("depth_obstacle_m", diag.depth_obstacle_m[u]);
+      std::fprintf(out, ", \"floor_open\": %s, ", std::isinf(boundary) ? "true" : "false");
+      number(out, "depth_obstacle_m", diag.depth_obstacle_m[u]);
     }
-    std::printf("}");
+    std::fprintf(out, "}");
   }
-  std::printf("\n],\n\"diagnostics\": {");
-  number("depth_scale", diag.depth_scale);
-  std::printf(", ");
-  number("depth_scale_raw", diag.depth_scale_raw);
-  std::printf(", ");
-  number("scale_residual", diag.scale_residual);
-  std::printf(", \"scale_pixels\": %d, ", diag.scale_pixels);
-  print_mount(diag.mount);
-  std::printf("}}\n");
+  std::fprintf(out, "\n],\n\"diagnostics\": {");
+  number(out, "depth_scale", diag.depth_scale);
+  std::fprintf(out, ", ");
+  number(out, "depth_scale_raw", diag.depth_scale_raw);
+  std::fprintf(out, ", ");
+  number(out, "scale_residual", diag.scale_residual);
+  std::fprintf(out, ", \"scale_pixels\": %d, ", diag.scale_pixels);
+  print_mount(out, diag.mount);
+  std::fprintf(out, "}}\n");
+}
+
+void print_sectors_json(const SectorScan& scan, const nav::FreeSpaceDiagnostics& diag) {
+  write_sectors_json(stdout, scan, diag, "");
 }
 
 void print_sectors_table(const SectorScan& scan, const nav::FreeSpaceDiagnostics& diag) {

@@ -20,12 +20,13 @@ Result<RgbImage> RgbImage::create(int width, int height) {
     return invalid_argument("RgbImage: size " + std::to_string(width) + "x" +
                             std::to_string(height) + " is not positive");
   }
-  const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  if (pixels > kMaxPixels) {
+  // In 64 bits: on a 32-bit target width * height could wrap to a small size_t.
+  const std::uint64_t pixels64 = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
+  if (pixels64 > kMaxPixels) {
     return resource_exhausted("RgbImage: " + std::to_string(width) + "x" + std::to_string(height) +
                               " exceeds the limit of " + std::to_string(kMaxPixels) + " pixels");
   }
-  const std::size_t bytes = pixels * kRgbChannels;
+  const std::size_t bytes = static_cast<std::size_t>(pixels64) * kRgbChannels;
   const std::size_t rounded = (bytes + kImageAlign - 1) / kImageAlign * kImageAlign;
   auto* p = static_cast<std::uint8_t*>(std::aligned_alloc(kImageAlign, rounded));
   if (p == nullptr) {

@@ -15,6 +15,11 @@ if(TARGET panonav_cli AND PANONAV_WITH_IMAGE_IO)
   target_include_directories(cli_mask_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
   target_compile_definitions(cli_mask_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
   add_dependencies(cli_mask_test panonav_cli)
+  # `panonav replay`'s overlays, latency plot and index page.
+  panonav_add_test(cli_replay_test cli_replay_test.cpp)
+  target_include_directories(cli_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/platform)
+  target_compile_definitions(cli_replay_test PRIVATE PANONAV_CLI_PATH="$<TARGET_FILE:panonav_cli>")
+  add_dependencies(cli_replay_test panonav_cli)
   # `infer --cloud` and `replay --cloud` read back by an independent PLY reader (numpy; label
   # python, so sanitiser and cross stages that run -L unit leave it out).
   if(NOT CMAKE_CROSSCOMPILING)
@@ -34,3 +39,9 @@ panonav_add_test(int8_peak_test int8_peak_test.cpp ${PROJECT_SOURCE_DIR}/src/app
 # The option parser on its own: spellings, repeats, defaults, ranges, usage checks.
 panonav_add_test(cli_args_test cli_args_test.cpp ${PROJECT_SOURCE_DIR}/src/app/cli_args.cpp
                  LINK panonav_base)
+# The replay's overlay (cairo; its pixel checks skip in a build without it), its scales and
+# its index page.
+if(TARGET panonav_overlay)
+  panonav_add_test(overlay_test overlay_scale_test.cpp overlay_render_test.cpp
+                   replay_report_test.cpp LINK panonav_overlay)
+endif()

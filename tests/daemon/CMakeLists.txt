@@ -19,10 +19,18 @@ if(PANONAV_WITH_IMAGE_IO)
   if(PANONAV_WITH_SYSTEMD)
     target_compile_definitions(daemon_cli_test PRIVATE PANONAV_WITH_SYSTEMD)
   endif()
+  if(PANONAV_WITH_CAIRO)
+    target_compile_definitions(daemon_cli_test PRIVATE PANONAV_WITH_CAIRO)
+  endif()
 endif()
 if(PANONAV_LONG_TESTS)
   panonav_add_test(daemon_soak_test pipeline_soak_test.cpp
                    ${PROJECT_SOURCE_DIR}/tests/common/alloc_counter.cpp LINK panonav_daemon)
+endif()
+# The live view (cpp-httplib), its endpoints against what its sources hold.
+if(PANONAV_WITH_WEB AND PANONAV_WITH_IMAGE_IO)
+  panonav_add_test(daemon_web_test web_view_test.cpp LINK panonav_daemon)
+  target_link_libraries(daemon_web_test PRIVATE PkgConfig::HTTPLIB)
 endif()
 # Random camera and bus faults over a long replay: 2,000 frames, 100,000 with the long tests.
 panonav_add_test(daemon_fault_test fault_injection_test.cpp LINK panonav_daemon)

@@ -233,7 +233,7 @@ TEST(DaemonConfig, NumbersAreDecimal) {
 TEST(DaemonConfig, UnknownKeysAtEveryLevel) {
   EXPECT_EQ(error_of("cmaera: {}"),
             "test.yaml: cmaera: unknown key (expected one of: camera, model, mount, sectors, "
-            "can, health, logging, realtime)");
+            "can, health, logging, realtime, web)");
   EXPECT_NE(error_of("camera: {devcie: /dev/video1}").find("camera.devcie: unknown key"),
             std::string::npos);
   EXPECT_NE(error_of("realtime: {mlock: true}").find("realtime.mlock: unknown key"),

@@ -122,11 +122,16 @@ TEST(ReplayCli, SummariesLogAndOverlays) {
     const double median = std::stod(m[9]);
     EXPECT_TRUE(std::isfinite(median) && median >= 0 && median <= 10.0) << m[0];
 
-    auto overlay = panonav::codecs::read_image_file(out + "/" + std::string(name).substr(0, 6) +
-                                                    "_overlay.png");
+    const std::string overlay_path = out + "/" + std::string(name).substr(0, 6) + "_overlay.png";
+#ifdef PANONAV_WITH_CAIRO
+    auto overlay = panonav::codecs::read_image_file(overlay_path);
     ASSERT_TRUE(overlay.is_ok()) << overlay.status().to_string();
-    EXPECT_EQ(overlay->width(), 128 + 2 * 64);  // the tiny model's 128 x 64, plus the plot
-    EXPECT_EQ(overlay->height(), 2 * 64);
+    // One size whatever the model's (app/overlay_renderer.hpp): text stays legible.
+    EXPECT_EQ(overlay->width(), 1280);
+    EXPECT_EQ(overlay->height(), 720);
+#else
+    EXPECT_FALSE(std::filesystem::exists(overlay_path)) << "a build without cairo draws none";
+#endif
   }
   EXPECT_NE(r.out.find("8 frames: latency p50 "), std::string::npos) << r.out;
 
@@ -189,7 +194,10 @@ TEST(ReplayCli, PlainFolderWithoutGroundTruth) {
     if (std::regex_match(l, m, line_re)) names.push_back(m[2]);
   }
   EXPECT_EQ(names, (std::vector<std::string>{"a", "b"})) << r.out;
+#ifdef PANONAV_WITH_CAIRO
   EXPECT_TRUE(std::filesystem::exists(dir + "/out/000001_overlay.png"));
+#endif
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/index.html"));
 }
 
 TEST(ReplayCli, MissingFramesFolderIsAClearError) {
