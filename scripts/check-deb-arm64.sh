@@ -119,14 +119,16 @@ say "run --check passes on the packaged /etc/panonav/panonav.yaml"
 pcdirs=$root/usr/lib/$triplet/pkgconfig:/usr/lib/$triplet/pkgconfig:/usr/share/pkgconfig
 grep -qx "prefix=/usr" "$root/usr/lib/$triplet/pkgconfig/panonav.pc" || fail "panonav.pc's prefix is not /usr"
 read -r -a flags <<<"$(PKG_CONFIG_LIBDIR=$pcdirs PKG_CONFIG_SYSROOT_DIR=$root pkg-config --static --cflags --libs panonav)"
-aarch64-linux-gnu-g++ -std=c++20 -O1 tests/package/main.cpp "${flags[@]}" -o "$tmp/consumer-pc" ||
+aarch64-linux-gnu-g++ -std=c++20 -O1 examples/embed/main.cpp "${flags[@]}" -o "$tmp/consumer-pc" ||
   fail "consumer did not link with: pkg-config --static --cflags --libs panonav -> ${flags[*]}"
-"${qemu[@]}" "$tmp/consumer-pc" tests/fixtures/parity/tiny50/model.safetensors >/dev/null
+[ "$("${qemu[@]}" "$tmp/consumer-pc" models/room-lite-int8.safetensors data/scenes "$tmp/embed-pc.log" |
+     grep -c ' of 72 sectors free')" = 8 ] || fail "examples/embed (pkg-config) did not run 8 frames"
 say "pkg-config consumer (${flags[*]//"$root"/ROOT}) cross-built and ran"
-cmake -S tests/package -B "$tmp/consumer" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$PWD/toolchains/aarch64-linux-gnu.cmake" \
+cmake -S examples/embed -B "$tmp/consumer" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$PWD/toolchains/aarch64-linux-gnu.cmake" \
   -DCMAKE_PREFIX_PATH="$root/usr" >/dev/null
 cmake --build "$tmp/consumer" >/dev/null
 grep -q "panonav_DIR:PATH=$root/usr/lib/$triplet/cmake/panonav" "$tmp/consumer/CMakeCache.txt" ||
   fail "find_package(panonav) did not find the packaged CMake files"
-"${qemu[@]}" "$tmp/consumer/consumer" tests/fixtures/parity/tiny50/model.safetensors >/dev/null
+[ "$("${qemu[@]}" "$tmp/consumer/embed" models/room-lite-int8.safetensors data/scenes "$tmp/embed.log" |
+     grep -c ' of 72 sectors free')" = 8 ] || fail "examples/embed (find_package) did not run 8 frames"
 say "find_package(panonav) consumer cross-built and ran; all checks passed"

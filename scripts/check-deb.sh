@@ -129,19 +129,21 @@ fi
 # The library through find_package and through pkg-config, from /usr (as scripts/check-package.sh
 # does from a prefix); the motor guard (C99) through panonav_firmware_if.pc, fed the replay's log.
 if command -v cmake >/dev/null && command -v c++ >/dev/null; then
-  cmake -S tests/package -B "$tmp/consumer" -G Ninja >/dev/null
+  cmake -S examples/embed -B "$tmp/consumer" -G Ninja >/dev/null
   cmake --build "$tmp/consumer" >/dev/null
-  "$tmp/consumer/consumer" tests/fixtures/parity/tiny50/model.safetensors >/dev/null
+  [ "$("$tmp/consumer/embed" models/room-lite-int8.safetensors data/scenes "$tmp/embed.log" |
+       grep -c ' of 72 sectors free')" = 8 ]
   grep -q "panonav_DIR:PATH=/usr/lib/.*/cmake/panonav" "$tmp/consumer/CMakeCache.txt"
-  say "find_package(panonav) consumer built against /usr and ran"
+  say "find_package(panonav): examples/embed built against /usr and ran 8 frames to CAN"
 fi
 if command -v pkg-config >/dev/null && command -v c++ >/dev/null; then
   [ "$(pkg-config --variable=prefix panonav)" = /usr ] ||
     { echo "check-deb.sh: panonav.pc's prefix is $(pkg-config --variable=prefix panonav), not /usr" >&2; exit 1; }
   read -r -a flags <<<"$(pkg-config --static --cflags --libs panonav)"
-  c++ -std=c++20 -O1 tests/package/main.cpp "${flags[@]}" -o "$tmp/consumer-pc" ||
+  c++ -std=c++20 -O1 examples/embed/main.cpp "${flags[@]}" -o "$tmp/consumer-pc" ||
     { echo "check-deb.sh: consumer did not build with pkg-config --static --cflags --libs panonav: ${flags[*]}" >&2; exit 1; }
-  "$tmp/consumer-pc" tests/fixtures/parity/tiny50/model.safetensors >/dev/null
+  [ "$("$tmp/consumer-pc" models/room-lite-int8.safetensors data/scenes "$tmp/embed-pc.log" |
+       grep -c ' of 72 sectors free')" = 8 ]
   say "pkg-config consumer (${flags[*]}) built and ran"
   read -r -a flags <<<"$(pkg-config --cflags --libs panonav_firmware_if)"
   cc -std=c99 -Wall -Wextra -Werror -pedantic examples/motor_guard/main.c "${flags[@]}" -o "$tmp/guard"
