@@ -2,7 +2,6 @@
 // panonav embedded in a robot program, with the installed headers only (docs/API.md): frames
 // from a camera (a replay folder here; a V4L2 device with --v4l2) through the network to
 // free-space sectors, sent over CAN (a candump log here; SocketCAN with --socketcan IFACE).
-//
 //   embed MODEL FRAMES_DIR CAN_LOG [--mount-height M] [--v4l2 /dev/videoN] [--socketcan can0]
 #include <panonav/cameras.hpp>
 #include <panonav/can_buses.hpp>
@@ -37,7 +36,6 @@ int nearest_obstacle(const panonav::SectorScan& scan) {
   }
   return best;
 }
-
 }  // namespace
 
 int main(int argc, char** argv) {
