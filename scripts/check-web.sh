@@ -3,7 +3,8 @@
 # The daemon's live view, end to end (CI): `panonav run` on the sample frames with the web view
 # on loopback, checked from outside by tools/check_web_view.py (endpoints, Prometheus text, the
 # MJPEG stream, headless Chromium's screenshot of the page); then camera-to-CAN latency with a
-# client watching against without one (the goal: within 5 % of the p50; reported).
+# client watching against without one, which must stay within 5 % of the p50 (the median of
+# three interleaved runs each).
 # Usage: scripts/check-web.sh [BUILD_DIR]   (needs chromium and python3-prometheus-client:
 # scripts/install-deps.sh --web)
 set -euo pipefail
@@ -74,9 +75,9 @@ median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print v[int(
 without=$(median "${withouts[@]}")
 with=$(median "${withs[@]}")
 echo "check-web: camera-to-CAN latency p50, ${rounds} runs of ${seconds} s each: without a client ${withouts[*]} ms (median ${without}), with one streaming ${withs[*]} ms (median ${with})"
-# Reported, not yet enforced: with a client streaming the p50 is about 6 ms higher on the
-# 2-core machine (issue 20 stays open on it); PANONAV_WEB_LATENCY_STRICT=1 makes it fail.
+# On a machine busy with other work (a training run, say) the comparison measures that work
+# too: PANONAV_WEB_LATENCY_STRICT=0 then only reports it.
 if ! awk -v a="$without" -v b="$with" 'BEGIN { exit !(b <= a * 1.05 + 0.1) }'; then
   echo "check-web: the view slowed the control path by more than 5 %" >&2
-  [ "${PANONAV_WEB_LATENCY_STRICT:-0}" = 1 ] && exit 1
+  [ "${PANONAV_WEB_LATENCY_STRICT:-1}" = 0 ] || exit 1
 fi
