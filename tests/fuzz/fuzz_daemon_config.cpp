@@ -32,7 +32,7 @@ void check_ranges(const DaemonConfig& c) {
   check(in(c.camera.width, 16, 16384) && in(c.camera.height, 8, 16384));
   check(in(c.camera.buffers, 2, 32) && in(c.camera.timeout_ms, 1, 60000));
   check(c.camera.fps > 0 && c.camera.fps <= 1000);
-  check(!c.camera.device.empty() || c.camera.backend == panonav::app::CameraBackend::kLibcamera);
+  check(!c.camera.device.empty() || c.camera.backend == panonav::CameraBackend::kLibcamera);
   check(!c.model.path.empty() && in(c.model.threads, 1, 256));
   check(c.model.precision == panonav::Precision::kFp32 ||
         c.model.precision == panonav::Precision::kInt8);
