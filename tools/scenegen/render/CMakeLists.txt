@@ -27,7 +27,7 @@ target_include_directories(panonav_scenegen_render
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
          ${PROJECT_SOURCE_DIR}/platform)
 target_link_libraries(panonav_scenegen_render
-  PRIVATE panonav_warnings JPEG::JPEG
+  PRIVATE panonav_warnings
   PUBLIC panonav_scenegen_lib embree Threads::Threads)
 target_compile_features(panonav_scenegen_render PUBLIC cxx_std_20)
 
