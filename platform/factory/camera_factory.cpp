@@ -26,6 +26,17 @@ replay::ReplayOptions replay_options(const CameraOptions& c) {
   return o;
 }
 
+// The live backends' options have the same stream fields (V4l2CameraOptions, LibcameraOptions).
+template <typename LiveOptions>
+LiveOptions live_options(const CameraOptions& c) {
+  LiveOptions o;
+  o.format = c.format;
+  o.width = c.width;
+  o.height = c.height;
+  o.buffers = c.buffers;
+  return o;
+}
+
 }  // namespace
 
 const char* camera_backend_name(CameraBackend backend) {
@@ -50,12 +61,8 @@ Result<std::unique_ptr<Camera>> open_camera(const CameraOptions& c) {
   switch (c.backend) {
     case CameraBackend::kV4l2: {
 #if defined(__linux__)
-      V4l2CameraOptions o;
+      auto o = live_options<V4l2CameraOptions>(c);
       o.device = c.device;
-      o.format = c.format;
-      o.width = c.width;
-      o.height = c.height;
-      o.buffers = c.buffers;
       return as_camera(V4l2Camera::create(o));
 #else
       return unsupported("camera backend v4l2 needs Linux");
@@ -63,12 +70,8 @@ Result<std::unique_ptr<Camera>> open_camera(const CameraOptions& c) {
     }
     case CameraBackend::kLibcamera: {
 #ifdef PANONAV_HAVE_LIBCAMERA
-      LibcameraOptions o;
+      auto o = live_options<LibcameraOptions>(c);
       o.camera_id = c.device;
-      o.format = c.format;
-      o.width = c.width;
-      o.height = c.height;
-      o.buffers = c.buffers;
       return as_camera(LibcameraCamera::create(o));
 #else
       return unsupported(
